@@ -1,0 +1,144 @@
+"""The command line: `sphshock run | scenes | plan | exact | errors`.
+
+Every command validates its input first and reports a bad scene or setting in
+one line naming the field, with exit status 2, before any work starts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from pathlib import Path
+
+from .scene import SceneError, builtin_scenes, load_scene
+
+EXIT_BAD_INPUT = 2
+EXIT_UNSTABLE = 3
+
+
+def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scene", help="a built-in scene name (see `sphshock scenes`) or a YAML path")
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="override a scene field, e.g. --set n_per_length=1600 "
+                             "--set numerics.alpha_rho=0.1 (repeatable)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sphshock", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="run one scene and write its netCDF output")
+    _add_scene_arguments(p)
+    p.add_argument("--out", required=True, type=Path, help="output netCDF path (.nc)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--accept-unstable", action="store_true",
+                   help="exit 0 when the run becomes unstable (the file records the failure); "
+                        f"otherwise such a run exits with status {EXIT_UNSTABLE}")
+
+    sub.add_parser("scenes", help="list the built-in scenes")
+
+    p = sub.add_parser("plan", help="print the effects plan, time step and cost of a scene")
+    _add_scene_arguments(p)
+
+    p = sub.add_parser("exact", help="print the exact plateau table of a scene at a time")
+    _add_scene_arguments(p)
+    p.add_argument("--time", type=float, required=True, help="time of the solution")
+    p.add_argument("--out", type=Path, help="also write the exact profile as netCDF")
+
+    p = sub.add_parser("errors", help="plateau errors of a run against the exact solution")
+    p.add_argument("run", type=Path, help="a run's netCDF file")
+    p.add_argument("--out", type=Path, help="write the table (.nc or .csv)")
+    p.add_argument("--margin-h", type=float, default=4.0,
+                   help="plateau margin in smoothing lengths (default 4)")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    warnings.formatwarning = lambda message, *a, **k: f"warning: {message}\n"
+    try:
+        return COMMANDS[args.command](args)
+    except SceneError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+def cmd_run(args) -> int:
+    scene = load_scene(args.scene, args.overrides)
+    if args.out.suffix != ".nc":
+        raise SceneError(f"--out {args.out}: the output must be a netCDF path ending in .nc")
+    from .effects import plan_effects
+    from .io import run_dataset, write_netcdf
+    from .solver import run
+
+    plan = plan_effects(scene)
+    if not args.quiet:
+        print(f"sphshock: scene {scene.name}, {scene.n_per_length} particles per unit length, "
+              f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
+              file=sys.stderr)
+    result = run(scene, plan, progress=False if args.quiet else None)
+    write_netcdf(run_dataset(result), args.out)
+    if not result.completed:
+        print(f"error: {result.failure['message']}; wrote {args.out} (status failed)",
+              file=sys.stderr)
+        return 0 if args.accept_unstable else EXIT_UNSTABLE
+    if not args.quiet:
+        print(f"sphshock: wrote {args.out}: {result.steps} steps of {result.particles.count} "
+              f"particles in {result.wall_seconds:.2f} s "
+              f"({result.particle_steps_per_second / 1e6:.2f} M particle-steps/s)",
+              file=sys.stderr)
+    return 0
+
+
+def cmd_scenes(args) -> int:
+    for name, description in builtin_scenes().items():
+        print(f"{name:<14} {description}")
+    return 0
+
+
+def cmd_plan(args) -> int:
+    scene = load_scene(args.scene, args.overrides)
+    from .effects import plan_effects
+    from .solver import make_particles, output_schedule
+
+    plan = plan_effects(scene)
+    dt = scene.time_step()
+    n = make_particles(scene).count
+    steps = round(scene.t_end / dt)
+    print(f"scene {scene.name}: {n} particles, {steps} steps of dt = {dt:.4g} "
+          f"(CFL limit (20) {scene.cfl_limit():.4g}, omega = {dt / scene.cfl_limit():.3g})")
+    print(f"outputs at t = {', '.join(f'{t:g}' for t in output_schedule(scene))}")
+    print("effects:")
+    print(plan.summary())
+    return 0
+
+
+def cmd_exact(args) -> int:
+    scene = load_scene(args.scene, args.overrides)
+    from . import exact
+    print(exact.plateau_table(scene, args.time))
+    if args.out:
+        from .io import write_netcdf
+        write_netcdf(exact.exact_dataset(scene, args.time), args.out)
+    return 0
+
+
+def cmd_errors(args) -> int:
+    from . import errors
+    import xarray as xr
+    with xr.open_dataset(args.run, engine="netcdf4") as ds:
+        ds.load()
+    table = errors.error_table(ds, margin_h=args.margin_h)
+    print(table.to_dataframe().to_string())
+    if args.out:
+        errors.write_error_table(table, args.out)
+    return 0
+
+
+COMMANDS = {"run": cmd_run, "scenes": cmd_scenes, "plan": cmd_plan, "exact": cmd_exact,
+            "errors": cmd_errors}
+
+if __name__ == "__main__":
+    sys.exit(main())

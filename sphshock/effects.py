@@ -1,0 +1,109 @@
+"""Which terms a scene needs, and why (SPEC.md, "Effects a scene calls for").
+
+Each effect of a scene is `on`, `off` or `auto`; `plan_effects` turns the scene
+into an `EffectsPlan` of booleans with a one-line reason for each. The plan
+picks the Numba kernel compiled for exactly that combination, so an effect
+that is off costs nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+from . import kernels
+from .scene import Scene
+
+EFFECTS = ("variable_h", "viscosity", "mass_flux")
+
+# `auto` keeps the smoothing length constant when the predicted largest
+# compression rho/rho0 - 1 stays below this.
+COMPRESSION_THRESHOLD = 0.01
+
+
+@dataclass(frozen=True)
+class EffectsPlan:
+    variable_h: bool
+    viscosity: bool
+    mass_flux: bool
+    reasons: dict
+
+    def kernel_flags(self) -> tuple:
+        """The switches in the form the kernels take (kernels.ON / kernels.OFF)."""
+        return tuple(kernels.ON if getattr(self, name) else kernels.OFF for name in EFFECTS)
+
+    def as_dict(self) -> dict:
+        return {name: {"on": getattr(self, name), "reason": self.reasons[name]}
+                for name in EFFECTS}
+
+    def to_json(self) -> str:
+        return json.dumps(self.as_dict())
+
+    def summary(self) -> str:
+        """One readable block: effect, on/off, reason."""
+        return "\n".join(f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  "
+                         f"{self.reasons[name]}" for name in EFFECTS)
+
+
+def plan_effects(scene: Scene) -> EffectsPlan:
+    decided, reasons = {}, {}
+    auto_rules = {"variable_h": _auto_variable_h, "viscosity": _auto_viscosity,
+                  "mass_flux": _auto_mass_flux}
+    for name in EFFECTS:
+        switch = getattr(scene.effects, name)
+        if switch == "auto":
+            decided[name], reasons[name] = auto_rules[name](scene)
+            reasons[name] = "auto: " + reasons[name]
+        else:
+            decided[name] = switch == "on"
+            reasons[name] = f"set {switch} in the scene"
+    return EffectsPlan(reasons=reasons, **decided)
+
+
+def _approaching_layers(scene: Scene) -> list[tuple[int, int]]:
+    """Pairs of layers (k < l) whose matter approaches: u_k > u_l."""
+    layers = scene.layers
+    return [(k, l) for k in range(len(layers)) for l in range(k + 1, len(layers))
+            if layers[k].u > layers[l].u]
+
+
+def _auto_viscosity(scene: Scene):
+    pairs = _approaching_layers(scene)
+    if pairs:
+        k, l = pairs[0]
+        return True, (f"layers {k} and {l} approach (u = {scene.layers[k].u:g} > "
+                      f"{scene.layers[l].u:g}): a compressive wave forms")
+    return False, "no layers approach each other: no compressive wave"
+
+
+def _auto_mass_flux(scene: Scene):
+    jumps = [f["x"] for f in scene.interfaces() if f["material_jump"]]
+    if jumps:
+        return True, f"material interface with a jump in rho0 or Ca at x = {jumps[0]:g}"
+    return False, "no material interface with a jump in rho0 or Ca"
+
+
+def _auto_variable_h(scene: Scene):
+    compression = predicted_compression(scene)
+    verdict = compression >= COMPRESSION_THRESHOLD
+    word = "above" if verdict else "below"
+    return verdict, (f"predicted compression rho/rho0 - 1 = {compression:.3g} is {word} "
+                     f"{COMPRESSION_THRESHOLD:g}")
+
+
+def predicted_compression(scene: Scene) -> float:
+    """Largest rho/rho0 - 1 of the impacts between approaching layers (acoustic estimate).
+
+    Two approaching layers of impedances Z = rho0 c meet at the velocity of the
+    impedance-weighted mean; each is compressed by its velocity change over c.
+    """
+    largest = 0.0
+    for k, l in _approaching_layers(scene):
+        a = scene.materials[scene.layers[k].material]
+        b = scene.materials[scene.layers[l].material]
+        ca, cb = 1 / math.sqrt(a.Ca), 1 / math.sqrt(b.Ca)
+        za, zb = a.rho0 * ca, b.rho0 * cb
+        du = scene.layers[k].u - scene.layers[l].u
+        largest = max(largest, zb * du / (za + zb) / ca, za * du / (za + zb) / cb)
+    return largest

@@ -1,0 +1,312 @@
+"""Scenes: parse, validate, override and list them.
+
+A scene is a YAML document (see SPEC.md, "A scene file") naming its materials,
+its layers, the resolution, the times and the numerical settings. Built-in
+scenes are YAML files in ``sphshock/scenes/``; any other scene is a path.
+
+Everything is checked before any work starts. Each problem becomes one line
+naming the field and the fix; all problems of a scene are reported together
+in one `SceneError`.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import warnings
+from importlib import resources
+from pathlib import Path
+from typing import Literal, Optional
+
+import yaml
+from pydantic import (BaseModel, ConfigDict, Field, ValidationError,
+                      field_validator, model_validator)
+
+SCENE_DIR = resources.files("sphshock") / "scenes"
+
+# The on/off/auto words. PyYAML reads a bare `on`/`off` as a boolean (YAML 1.1),
+# so booleans are accepted and turned back into words.
+Switch = Literal["on", "off", "auto"]
+
+# Relative tolerance when a layer edge is compared with the particle lattice.
+LATTICE_TOL = 1e-6
+
+
+class SceneError(ValueError):
+    """A scene (or an override of it) that cannot be run, with the reasons."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Material(_Strict):
+    rho0: float = Field(gt=0, description="reference density (non-dimensional)")
+    Ca: float = Field(gt=0, description="Cauchy number, eq. (6)")
+
+
+class Layer(_Strict):
+    material: str
+    x: tuple[float, float] = Field(description="half-open interval [x0, x1)")
+    u: float = Field(0.0, description="initial velocity")
+
+
+class Numerics(_Strict):
+    alpha_rho: float = Field(0.4, ge=0, description="mass-flux strength, eq. (23)")
+    alpha_u: float = Field(1.0, ge=0, description="viscosity strength, eq. (22)")
+    beta: float = Field(2.0, ge=0, description="signal-speed factor, eq. (21)")
+    eta: float = Field(1.2, gt=0, description="smoothing-length factor, eq. (11)")
+    kappa: float = Field(4.0, gt=0, description="kernel support in units of h")
+    dt: Optional[float] = Field(None, gt=0, description="fixed time step")
+    cfl: Optional[float] = Field(None, gt=0, le=1, description="safety factor omega of eq. (20)")
+
+    @model_validator(mode="after")
+    def _one_time_step_rule(self):
+        if self.dt is not None and self.cfl is not None:
+            raise ValueError("give either numerics.dt or numerics.cfl, not both "
+                             "(set numerics.dt=null to use the CFL factor)")
+        return self
+
+
+class Effects(_Strict):
+    variable_h: Switch = "on"
+    viscosity: Switch = "on"
+    mass_flux: Switch = "on"
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _yaml_booleans(cls, value):
+        if value is True:
+            return "on"
+        if value is False:
+            return "off"
+        return value
+
+
+class Scene(_Strict):
+    name: str
+    description: str = ""
+    materials: dict[str, Material] = Field(min_length=1)
+    layers: list[Layer] = Field(min_length=1)
+    n_per_length: int = Field(gt=0, description="particles per unit length, eq. (18)")
+    t_end: float = Field(gt=0)
+    output_times: list[float] = Field(default_factory=list)
+    numerics: Numerics = Numerics()
+    effects: Effects = Effects()
+
+    @model_validator(mode="after")
+    def _check_layout(self):
+        problems = []
+        for k, layer in enumerate(self.layers):
+            if layer.material not in self.materials:
+                problems.append(f"layers.{k}.material: unknown material {layer.material!r}; "
+                                f"define it under materials (known: {', '.join(self.materials)})")
+            x0, x1 = layer.x
+            if not x1 > x0:
+                problems.append(f"layers.{k}.x: empty layer [{x0}, {x1}); the right edge "
+                                "must be larger than the left edge")
+            elif x1 - x0 < (1 - LATTICE_TOL) / self.n_per_length:
+                problems.append(f"layers.{k}.x: layer [{x0}, {x1}) is thinner than one particle "
+                                f"spacing 1/n_per_length = {1 / self.n_per_length:g}; make it "
+                                "thicker or raise n_per_length")
+            if x0 < 0:
+                problems.append(f"layers.{k}.x: the lattice starts at x = 0 (eq. 18); "
+                                f"move the layer [{x0}, {x1}) to x >= 0")
+        for k in range(1, len(self.layers)):
+            left, right = self.layers[k - 1].x, self.layers[k].x
+            if right[0] < left[1] - LATTICE_TOL / self.n_per_length:
+                problems.append(f"layers.{k}.x: layer [{right[0]}, {right[1]}) overlaps layer "
+                                f"{k - 1} [{left[0]}, {left[1]}); list layers in order along x "
+                                "without overlap")
+        for k, t in enumerate(self.output_times):
+            if not 0 <= t <= self.t_end:
+                problems.append(f"output_times.{k}: {t} is outside [0, t_end = {self.t_end}]")
+        if list(self.output_times) != sorted(self.output_times):
+            problems.append("output_times: list the times in increasing order")
+        if self.numerics.dt is not None:
+            limit = self.cfl_limit()
+            if self.numerics.dt > limit:
+                problems.append(f"numerics.dt: {self.numerics.dt:g} is above the CFL limit (20) "
+                                f"min h/(c + u_impact) = {limit:.4g} of this scene; use a smaller "
+                                "dt or numerics.cfl (e.g. 0.1)")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
+    # --- derived quantities -------------------------------------------------------
+    @property
+    def material_names(self) -> list[str]:
+        return list(self.materials)
+
+    def layer_index_ranges(self) -> list[tuple[int, int]]:
+        """Particle index range [i0, i1) of each layer: round(x*n) (SPEC.md, 7)."""
+        n = self.n_per_length
+        return [(round(layer.x[0] * n), round(layer.x[1] * n)) for layer in self.layers]
+
+    def impact_speed(self) -> float:
+        """u_impact of eq. (20): the largest relative velocity between layers."""
+        speeds = [layer.u for layer in self.layers]
+        return max(speeds) - min(speeds)
+
+    def cfl_limit(self) -> float:
+        """The largest stable dt of eq. (20) with omega = 1, on the initial state.
+
+        Initially h = eta * m/rho0 = eta/n_per_length for every particle.
+        """
+        h0 = self.numerics.eta / self.n_per_length
+        c_max = max(1.0 / math.sqrt(self.materials[layer.material].Ca) for layer in self.layers)
+        return h0 / (c_max + self.impact_speed())
+
+    def time_step(self) -> float:
+        """The dt the run uses: the fixed one, or cfl (default 0.1) times the limit (20)."""
+        if self.numerics.dt is not None:
+            return self.numerics.dt
+        cfl = self.numerics.cfl if self.numerics.cfl is not None else 0.1
+        return cfl * self.cfl_limit()
+
+    def interfaces(self) -> list[dict]:
+        """Material interfaces and free surfaces of the initial layout, left to right.
+
+        Each entry: x, the materials on the left and right (None for vacuum), and
+        whether the two sides differ in rho0 or Ca.
+        """
+        out = []
+        prev = None
+        for layer in self.layers:
+            if prev is None or layer.x[0] > prev.x[1] + LATTICE_TOL / self.n_per_length:
+                if prev is not None:
+                    out.append({"x": prev.x[1], "left": prev.material, "right": None})
+                out.append({"x": layer.x[0], "left": None, "right": layer.material})
+            else:
+                out.append({"x": layer.x[0], "left": prev.material, "right": layer.material})
+            prev = layer
+        out.append({"x": prev.x[1], "left": prev.material, "right": None})
+        for entry in out:
+            a, b = entry["left"], entry["right"]
+            entry["material_jump"] = (a is not None and b is not None
+                                      and self.materials[a] != self.materials[b])
+        return out
+
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+
+# --- loading -------------------------------------------------------------------------
+
+def builtin_names() -> list[str]:
+    return sorted(p.name[:-5] for p in SCENE_DIR.iterdir() if p.name.endswith(".yaml"))
+
+
+def builtin_scenes() -> dict[str, str]:
+    """Built-in scene names and their one-line descriptions."""
+    return {name: _read_yaml(SCENE_DIR / f"{name}.yaml", name).get("description", "")
+            for name in builtin_names()}
+
+
+def load_scene(name_or_path: str | Path, overrides: list[str] | dict | None = None) -> Scene:
+    """Load a built-in scene by name or a YAML file by path, apply overrides, validate.
+
+    `overrides` is a list of ``key=value`` strings (dotted keys, list indices as
+    numbers, values in YAML: ``numerics.alpha_rho=0.1``, ``layers.1.x=[0.5,0.8]``)
+    or a dict of dotted keys to values.
+    """
+    source = str(name_or_path)
+    path = Path(source)
+    if source in builtin_names() and not path.exists():
+        data = _read_yaml(SCENE_DIR / f"{source}.yaml", source)
+    elif path.exists():
+        data = _read_yaml(path, source)
+    else:
+        raise SceneError(f"scene {source!r}: no such built-in scene or file; built-in scenes: "
+                         f"{', '.join(builtin_names())}")
+    return scene_from_dict(data, overrides, source)
+
+
+def scene_from_dict(data: dict, overrides: list[str] | dict | None = None,
+                    source: str = "scene") -> Scene:
+    data = copy.deepcopy(data)
+    for key, value in _parse_overrides(overrides, source):
+        _set_dotted(data, key, value, source)
+    try:
+        scene = Scene.model_validate(data)
+    except ValidationError as err:
+        raise SceneError(_format_validation_error(err, source)) from None
+    _warn_off_lattice(scene, source)
+    return scene
+
+
+def _read_yaml(path, source: str) -> dict:
+    try:
+        data = yaml.safe_load(Path(path).read_text() if isinstance(path, (str, Path))
+                              else path.read_text())
+    except yaml.YAMLError as err:
+        raise SceneError(f"scene {source!r}: not valid YAML: {err}".replace("\n", " ")) from None
+    if not isinstance(data, dict):
+        raise SceneError(f"scene {source!r}: the file must hold a mapping (name:, materials:, "
+                         "layers:, ...)")
+    return data
+
+
+def _parse_overrides(overrides, source):
+    if not overrides:
+        return []
+    if isinstance(overrides, dict):
+        return list(overrides.items())
+    pairs = []
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise SceneError(f"scene {source!r}: override {item!r} must look like key=value, "
+                             "e.g. numerics.alpha_rho=0.1")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise SceneError(f"scene {source!r}: override {item!r}: the value is not valid YAML")
+        pairs.append((key.strip(), value))
+    return pairs
+
+
+def _set_dotted(data: dict, key: str, value, source: str) -> None:
+    parts = key.split(".")
+    node = data
+    for depth, part in enumerate(parts):
+        last = depth == len(parts) - 1
+        where = ".".join(parts[:depth + 1])
+        if isinstance(node, list):
+            if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+                raise SceneError(f"scene {source!r}: override {key}: {where} is not an index of a "
+                                 f"list of {len(node)}")
+            part = int(part)
+        elif not isinstance(node, dict):
+            raise SceneError(f"scene {source!r}: override {key}: {'.'.join(parts[:depth])} "
+                             "holds a value, not a mapping")
+        if last:
+            node[part] = value
+        else:
+            if isinstance(node, dict) and part not in node:
+                node[part] = {}
+            node = node[part]
+
+
+def _format_validation_error(err: ValidationError, source: str) -> str:
+    lines = []
+    for item in err.errors():
+        field = ".".join(str(p) for p in item["loc"])
+        message = item["msg"].removeprefix("Value error, ")
+        if item["type"] == "extra_forbidden":
+            message = "unknown key; check its spelling (see the built-in scenes for the keys)"
+        if field:
+            lines.append(f"{field}: {message}")
+        else:
+            lines.extend(message.split("; "))
+    return f"scene {source!r}: " + "; ".join(lines)
+
+
+def _warn_off_lattice(scene: Scene, source: str) -> None:
+    n = scene.n_per_length
+    for k, layer in enumerate(scene.layers):
+        for edge in layer.x:
+            if abs(edge * n - round(edge * n)) > LATTICE_TOL * max(1.0, abs(edge * n)):
+                warnings.warn(f"scene {source!r}: layers.{k}.x edge {edge} is not on the particle "
+                              f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}",
+                              stacklevel=3)

@@ -1,0 +1,299 @@
+"""Particles from a scene, the leapfrog time loop, diagnostics and the stability guard.
+
+`run(scene)` returns a `RunResult`: the particle states at the output times,
+the diagnostics, the cost counters and the run's status. It never raises for a
+run that becomes unstable: it stops, names time, step, particle and quantity,
+and keeps every output reached before.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import math
+import os
+import resource
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import eos, kernels
+from .effects import EffectsPlan, plan_effects
+from .scene import Scene
+
+# Diagnostics are sampled every this many steps (plus at every output time).
+DIAGNOSTICS_EVERY = 50
+# A progress line is printed when a run has taken this long, then at this interval.
+PROGRESS_SECONDS = 5.0
+# Initial pair buffer: pairs per particle (kappa * eta particles on one side, plus room).
+PAIR_SLACK = 2.0
+
+
+@dataclass
+class Particles:
+    """The initial particles of a scene (eq. 18): x_i = i / n_per_length."""
+    x: np.ndarray
+    u: np.ndarray
+    rho: np.ndarray
+    mass: np.ndarray
+    material: np.ndarray          # index into scene.material_names
+    rho0: np.ndarray
+    Ca: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return self.x.size
+
+
+def make_particles(scene: Scene) -> Particles:
+    """Particles on the lattice x_i = i dx, dx = 1/n_l, with m_i = rho0_k dx (eq. 18).
+
+    A particle belongs to the layer whose index range holds it, so rounding
+    never moves a particle across an interface (SPEC.md, 7).
+    """
+    dx = 1.0 / scene.n_per_length
+    names = scene.material_names
+    index, u, material = [], [], []
+    for layer, (i0, i1) in zip(scene.layers, scene.layer_index_ranges()):
+        index.append(np.arange(i0, i1))
+        u.append(np.full(i1 - i0, layer.u))
+        material.append(np.full(i1 - i0, names.index(layer.material), dtype=np.int32))
+    index = np.concatenate(index)
+    material = np.concatenate(material)
+    rho0 = np.array([scene.materials[n].rho0 for n in names])[material]
+    Ca = np.array([scene.materials[n].Ca for n in names])[material]
+    return Particles(x=index * dx, u=np.concatenate(u), rho=rho0.copy(), mass=rho0 * dx,
+                     material=material, rho0=rho0, Ca=Ca)
+
+
+@dataclass
+class Diagnostics:
+    """Conserved and bounded quantities of one synchronised state."""
+    time: float
+    step: int
+    momentum: float
+    mass: float
+    energy: float
+    rho_min: float
+    rho_max: float
+    h_min: float
+    h_max: float
+
+
+@dataclass
+class RunResult:
+    scene: Scene
+    plan: EffectsPlan
+    particles: Particles
+    dt: float
+    times: list = field(default_factory=list)           # output times reached
+    states: list = field(default_factory=list)          # dicts of x, u, rho, p, h
+    output_diagnostics: list = field(default_factory=list)
+    history: list = field(default_factory=list)         # Diagnostics every few steps
+    steps: int = 0
+    wall_seconds: float = 0.0
+    cpu_seconds: float = 0.0
+    compile_seconds: float = 0.0
+    peak_rss_mb: float = 0.0
+    failure: dict | None = None                         # None when the run completed
+
+    @property
+    def completed(self) -> bool:
+        return self.failure is None
+
+    @property
+    def particle_steps_per_second(self) -> float:
+        return self.particles.count * self.steps / self.wall_seconds if self.wall_seconds else 0.0
+
+
+class _State:
+    """The leapfrog state and the work arrays handed to the kernels."""
+
+    def __init__(self, particles: Particles, scene: Scene):
+        n = particles.count
+        num = scene.numerics
+        self.x = particles.x.copy()
+        self.rho_half = particles.rho.copy()
+        self.u_half = particles.u.copy()
+        self.drho_prev = np.zeros(n)
+        self.du_prev = np.zeros(n)
+        self.dt_prev = 0.0
+        self.mass = particles.mass
+        self.rho0 = particles.rho0
+        self.inv_ca = 1.0 / particles.Ca
+        self.sound = eos.sound_speed(particles.Ca)
+        self.params = (num.eta, num.kappa, num.alpha_u, num.beta, num.alpha_rho)
+        self.rho = particles.rho.copy()
+        self.u = particles.u.copy()
+        self.h = num.eta * particles.mass / particles.rho
+        self.p = np.zeros(n)
+        self.omega = np.ones(n)
+        self.drho = np.zeros(n)
+        self.du = np.zeros(n)
+        self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
+
+    def allocate_pairs(self, capacity: int) -> None:
+        self.pairs = (np.empty(capacity, np.int64), np.empty(capacity, np.int64),
+                      np.empty(capacity), np.empty(capacity))
+
+    def synchronised(self, plan: EffectsPlan, eta: float) -> dict:
+        """(rho, u)^k from the half step and the last rates, as in eq. (19c)."""
+        half = 0.5 * self.dt_prev
+        rho = self.rho_half + half * self.drho_prev
+        u = self.u_half + half * self.du_prev
+        h = eta * self.mass / rho if plan.variable_h else self.h.copy()
+        return {"x": self.x.copy(), "u": u, "rho": rho, "h": h,
+                "p": eos.pressure(rho, self.rho0, 1.0 / self.inv_ca)}
+
+
+def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
+    m = particles.mass
+    energy = np.sum(m * (0.5 * state["u"] ** 2
+                         + eos.specific_energy(state["rho"], particles.rho0, particles.Ca)))
+    return Diagnostics(time=t, step=step, momentum=float(np.sum(m * state["u"])),
+                       mass=float(np.sum(m)), energy=float(energy),
+                       rho_min=float(state["rho"].min()), rho_max=float(state["rho"].max()),
+                       h_min=float(state["h"].min()), h_max=float(state["h"].max()))
+
+
+def output_schedule(scene: Scene) -> list[float]:
+    """The times written: t = 0, the scene's output times, and t_end."""
+    return sorted(set([0.0, *scene.output_times, scene.t_end]))
+
+
+def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResult:
+    """Integrate a scene from t = 0 to t_end with the effects of `plan`.
+
+    `progress` is a callable taking a line of text (default: stderr, for runs
+    longer than a few seconds); pass `False` to silence it.
+    """
+    plan = plan or plan_effects(scene)
+    particles = make_particles(scene)
+    state = _State(particles, scene)
+    flags = plan.kernel_flags()
+    dt_max = scene.time_step()
+    result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
+    report = _progress_printer(progress)
+
+    result.compile_seconds = warm_up(flags)
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    t, step = 0.0, 0
+    schedule = output_schedule(scene)
+    eta = scene.numerics.eta
+    for t_out in schedule:
+        n_seg = max(0, math.ceil((t_out - t) / dt_max - 1e-9))
+        dt = (t_out - t) / n_seg if n_seg else 0.0
+        done = 0
+        while done < n_seg:
+            chunk = min(DIAGNOSTICS_EVERY, n_seg - done)
+            steps_done, status, bad = _advance(state, dt, chunk, flags)
+            done += steps_done
+            step += steps_done
+            t = t_out - (n_seg - done) * dt
+            if status != kernels.STATUS_OK:
+                result.failure = _failure(status, bad, state, particles, scene, t, step)
+                break
+            result.history.append(diagnostics(state.synchronised(plan, eta), particles, t, step))
+            report(t, scene.t_end, step, time.perf_counter() - wall0)
+        if result.failure:
+            break
+        t = t_out
+        snapshot = state.synchronised(plan, eta)
+        result.times.append(t_out)
+        result.states.append(snapshot)
+        result.output_diagnostics.append(diagnostics(snapshot, particles, t_out, step))
+    result.steps = step
+    result.wall_seconds = time.perf_counter() - wall0
+    result.cpu_seconds = time.process_time() - cpu0
+    result.peak_rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return result
+
+
+def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, int]:
+    """Call the kernel, growing the pair buffers when they overflow."""
+    total = 0
+    while True:
+        steps, status, bad = kernels.advance(
+            state.x, state.rho_half, state.u_half, state.drho_prev, state.du_prev,
+            state.dt_prev, dt, nsteps - total, state.mass, state.rho0, state.inv_ca,
+            state.sound, *state.params, *state.pairs, state.rho, state.u, state.h, state.p,
+            state.omega, state.drho, state.du, *flags)
+        total += steps
+        if steps:
+            state.dt_prev = dt
+        if status != -1:
+            return total, status, bad
+        state.allocate_pairs(2 * state.pairs[0].size)
+
+
+def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, step) -> dict:
+    quantity = kernels.STATUS_NAMES[status]
+    values = {"x": state.x[bad], "rho": state.rho[bad], "u": state.u[bad], "h": state.h[bad]}
+    material = scene.material_names[particles.material[bad]]
+    detail = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
+    message = (f"unstable at t = {t:.6g} (step {step}): {quantity} at particle {bad} "
+               f"(material {material}; {detail}); outputs up to the last good output time kept")
+    return {"time": float(t), "step": int(step), "particle": int(bad),
+            "criterion": quantity, "message": message}
+
+
+def _progress_printer(progress):
+    if progress is False:
+        return lambda *args: None
+    emit = progress or (lambda line: print(line, file=sys.stderr, flush=True))
+    start = time.perf_counter()
+    last = [start]
+
+    def report(t, t_end, step, elapsed):
+        now = time.perf_counter()
+        if now - start < PROGRESS_SECONDS or now - last[0] < PROGRESS_SECONDS:
+            return
+        last[0] = now
+        fraction = t / t_end
+        remaining = elapsed * (1 - fraction) / fraction if fraction > 0 else float("nan")
+        emit(f"sphshock: t = {t:.4g} / {t_end:g} ({100 * fraction:.0f}%), step {step}, "
+             f"{elapsed:.0f} s elapsed, about {remaining:.0f} s left")
+    return report
+
+
+# --- compilation --------------------------------------------------------------------
+
+_WARM = set()
+
+
+def warm_up(flags) -> float:
+    """Compile (or load from Numba's cache) the kernel for one effect combination.
+
+    Holds an exclusive file lock meanwhile, so that processes starting at once
+    compile one after the other and the later ones load the cache the first one
+    wrote, instead of all compiling and writing it together. Returns the seconds
+    spent.
+    """
+    key = tuple(len(f) for f in flags)
+    if key in _WARM:
+        return 0.0
+    start = time.perf_counter()
+    lock_path = Path(tempfile.gettempdir()) / f"sphshock-numba-{os.getuid()}.lock"
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            _tiny_run(flags)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    _WARM.add(key)
+    return time.perf_counter() - start
+
+
+def _tiny_run(flags) -> None:
+    from .scene import scene_from_dict
+    tiny = scene_from_dict({
+        "name": "warm-up", "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
+        "layers": [{"material": "a", "x": [0.0, 0.1], "u": 1.0},
+                   {"material": "a", "x": [0.1, 0.2]}],
+        "n_per_length": 100, "t_end": 0.002, "numerics": {"dt": 1e-3}})
+    particles = make_particles(tiny)
+    state = _State(particles, tiny)
+    _advance(state, 1e-3, 2, flags)
