@@ -20,6 +20,7 @@ ON = (1,)
 OFF = ()
 
 SQRT_PI = math.sqrt(math.pi)
+INV_SQRT_PI = 1.0 / SQRT_PI
 
 # Stability status codes returned by `advance` (0 = fine).
 STATUS_OK = 0
@@ -40,96 +41,80 @@ def gaussian(r, h):
 
 
 @njit(cache=True)
-def build_pairs(x, h, kappa, pair_i, pair_j, pair_ei, pair_ej):
-    """All pairs i < j with |x_i - x_j| < kappa * max(h_i, h_j), and their exponentials.
+def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omega, variable_h):
+    """All pairs i < j with |x_i - x_j| < kappa * max(h_i, h_j), their exponentials, Omega.
 
     Particles are ordered in x, so the scan from i stops at the first j beyond
     kappa * max(h): O(N) per step. For each pair it stores exp(-(r/h_i)^2) and
-    exp(-(r/h_j)^2), the only transcendental work of a step (each is computed
-    once per pair and reused by the Omega and the rate passes).
+    exp(-(r/h_j)^2), the only transcendental work of a step; each is computed
+    once per pair and reused by the rate pass.
+
+    With variable_h it also sums the Omega_i of eq. (12), with dh/drho = -h/rho
+    of eq. (11) and dW/dh = W (2 q^2 - 1)/h for the Gaussian:
+        Omega_i = 1 + (1/rho_i) sum_j m_j W_ij(h_i) (2 q_i^2 - 1),  j = i included;
+    `omega` then holds the sum (`compute_rates` divides by rho and adds 1).
     Returns the number of pairs, or -1 when the buffers are too small.
     """
     n = x.size
     hmax = 0.0
     for i in range(n):
-        if h[i] > hmax:
-            hmax = h[i]
+        hmax = max(hmax, h[i])
+        if len(variable_h):
+            omega[i] = -mass[i] * inv_h[i] * INV_SQRT_PI        # the j = i term
     reach = kappa * hmax
     capacity = pair_i.size
     npairs = 0
     for i in range(n):
         xi = x[i]
-        hi = h[i]
         for j in range(i + 1, n):
             r = x[j] - xi
             if r >= reach:
                 break
-            hj = h[j]
-            if r < kappa * max(hi, hj):
+            if r < kappa * max(h[i], h[j]):
                 if npairs == capacity:
                     return -1
+                qi2 = (r * inv_h[i]) ** 2
+                qj2 = (r * inv_h[j]) ** 2
+                ei = math.exp(-qi2)
+                ej = math.exp(-qj2)
                 pair_i[npairs] = i
                 pair_j[npairs] = j
-                qi = r / hi
-                qj = r / hj
-                pair_ei[npairs] = math.exp(-qi * qi)
-                pair_ej[npairs] = math.exp(-qj * qj)
+                pair_ei[npairs] = ei
+                pair_ej[npairs] = ej
                 npairs += 1
+                if len(variable_h):
+                    omega[i] += mass[j] * ei * inv_h[i] * INV_SQRT_PI * (2.0 * qi2 - 1.0)
+                    omega[j] += mass[i] * ej * inv_h[j] * INV_SQRT_PI * (2.0 * qj2 - 1.0)
     return npairs
 
 
 @njit(cache=True)
-def omega_factors(x, h, rho, mass, npairs, pair_i, pair_j, pair_ei, pair_ej, omega):
-    """Omega_i of eq. (12), with dh/drho = -h/rho from eq. (11).
-
-    Omega_i = 1 + (1/rho_i) sum_j m_j W_ij(h_i) (2 q^2 - 1), including j = i
-    (q = 0), since dW/dh = W (2 q^2 - 1) / h for the Gaussian.
-    """
-    n = x.size
-    for i in range(n):
-        omega[i] = -mass[i] / (h[i] * SQRT_PI)        # the j = i term
-    for k in range(npairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        r = x[j] - x[i]
-        qi2 = (r / h[i]) ** 2
-        qj2 = (r / h[j]) ** 2
-        omega[i] += mass[j] * pair_ei[k] / (h[i] * SQRT_PI) * (2.0 * qi2 - 1.0)
-        omega[j] += mass[i] * pair_ej[k] / (h[j] * SQRT_PI) * (2.0 * qj2 - 1.0)
-    for i in range(n):
-        omega[i] = 1.0 + omega[i] / rho[i]
-
-
-@njit(cache=True)
-def pair_rates(x, u, rho, h, mass, p, sound, omega, alpha_u, beta, alpha_rho,
-               npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du, viscosity, mass_flux):
+def pair_rates(x, u, p, sound, mass, rho, inv_h, inv_rho, vol, cont, p_omega,
+               alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
+               viscosity, mass_flux):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
-    Every pair term is added to i and subtracted (with the mass of the other
-    particle) from j, so total momentum is conserved to round-off.
-    For a pair i < j (x_i < x_j): r = x_j - x_i > 0, r_ij = sign(x_i - x_j) = -1,
-    dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
+    Per particle (from `compute_rates`): inv_rho = 1/rho, vol = m/rho,
+    cont = rho/Omega, p_omega = p/Omega. Every pair term is added to i and
+    subtracted (with the mass of the other particle) from j, so total momentum
+    is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
+    r_ij = sign(x_i - x_j) = -1 and dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
     """
-    n = x.size
-    for i in range(n):
+    for i in range(x.size):
         drho[i] = 0.0
         du[i] = 0.0
     for k in range(npairs):
         i = pair_i[k]
         j = pair_j[k]
         r = x[j] - x[i]
-        hi = h[i]
-        hj = h[j]
-        wi = pair_ei[k] / (hi * SQRT_PI)
-        wj = pair_ej[k] / (hj * SQRT_PI)
-        dwi = 2.0 * r / (hi * hi) * wi            # dW_ij(h_i)/dx_i
-        dwj = 2.0 * r / (hj * hj) * wj            # dW_ij(h_j)/dx_i
+        dwi = 2.0 * r * inv_h[i] ** 3 * INV_SQRT_PI * pair_ei[k]    # dW_ij(h_i)/dx_i
+        dwj = 2.0 * r * inv_h[j] ** 3 * INV_SQRT_PI * pair_ej[k]    # dW_ij(h_j)/dx_i
         du_ij = u[i] - u[j]
         # (13): continuity with the Omega correction
-        drho[i] += rho[i] / omega[i] * mass[j] / rho[j] * du_ij * dwi
-        drho[j] += rho[j] / omega[j] * mass[i] / rho[i] * du_ij * dwj
+        drho[i] += cont[i] * vol[j] * du_ij * dwi
+        drho[j] += cont[j] * vol[i] * du_ij * dwj
         # (14): momentum, symmetric in the two smoothing lengths
-        f = (p[i] / omega[i] * dwi + p[j] / omega[j] * dwj) / (rho[i] * rho[j])
+        f = (p_omega[i] * dwi + p_omega[j] * dwj) * inv_rho[i] * inv_rho[j]
         du[i] -= mass[j] * f
         du[j] += mass[i] * f
         if len(viscosity) or len(mass_flux):
@@ -140,65 +125,85 @@ def pair_rates(x, u, rho, h, mass, p, sound, omega, alpha_u, beta, alpha_rho,
             if len(viscosity):
                 # (22): only approaching pairs (w_ij < 0), Monaghan (1997)
                 if w < 0.0:
-                    q = alpha_u * vsig / (0.5 * (rho[i] + rho[j])) * du_ij * rdw
+                    q = alpha_u * vsig * 2.0 / (rho[i] + rho[j]) * du_ij * rdw
                     du[i] += mass[j] * q
                     du[j] -= mass[i] * q
             if len(mass_flux):
                 # (23), final form: a flux driven by the pressure difference
                 g = alpha_rho * (p[i] - p[j]) / vsig * rdw
-                drho[i] += mass[j] / rho[j] * g
-                drho[j] -= mass[i] / rho[i] * g
+                drho[i] += vol[j] * g
+                drho[j] -= vol[i] * g
 
 
 @njit(cache=True)
 def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
-                  alpha_rho, pair_i, pair_j, pair_ei, pair_ej, p, omega, drho, du,
-                  variable_h, viscosity, mass_flux):
-    """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates for one state.
+                  alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux):
+    """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
-    Returns the number of pairs, or -1 when the pair buffers are too small.
+    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = seven arrays of
+    length N, filled here: p, Omega, 1/h, 1/rho, m/rho, rho/Omega, p/Omega.
     With variable_h off, h is left as given and Omega = 1.
+    Returns the number of pairs, or -1 when the pair buffers are too small.
     """
+    pair_i, pair_j, pair_ei, pair_ej = pairs
+    p, omega, inv_h, inv_rho, vol, cont, p_omega = work
     n = x.size
     for i in range(n):
         if len(variable_h):
             h[i] = eta * mass[i] / rho[i]
         p[i] = (rho[i] - rho0[i]) * inv_ca[i]
-    npairs = build_pairs(x, h, kappa, pair_i, pair_j, pair_ei, pair_ej)
+        inv_h[i] = 1.0 / h[i]
+        inv_rho[i] = 1.0 / rho[i]
+        vol[i] = mass[i] * inv_rho[i]
+    npairs = build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omega,
+                         variable_h)
     if npairs < 0:
         return npairs
-    if len(variable_h):
-        omega_factors(x, h, rho, mass, npairs, pair_i, pair_j, pair_ei, pair_ej, omega)
-    else:
-        for i in range(n):
+    for i in range(n):
+        if len(variable_h):
+            omega[i] = 1.0 + omega[i] * inv_rho[i]
+        else:
             omega[i] = 1.0
-    pair_rates(x, u, rho, h, mass, p, sound, omega, alpha_u, beta, alpha_rho,
-               npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du, viscosity, mass_flux)
+        cont[i] = rho[i] / omega[i]
+        p_omega[i] = p[i] / omega[i]
+    pair_rates(x, u, p, sound, mass, rho, inv_h, inv_rho, vol, cont, p_omega,
+               alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
+               viscosity, mass_flux)
     return npairs
 
 
 @njit(cache=True)
-def check_state(x, rho, u, h):
-    """First violated stability criterion: (status, particle), (0, -1) when fine."""
-    n = x.size
-    for i in range(n):
-        if not (math.isfinite(x[i]) and math.isfinite(rho[i]) and math.isfinite(u[i])
-                and math.isfinite(h[i])):
-            return STATUS_NONFINITE, i
-        if rho[i] <= 0.0:
-            return STATUS_RHO, i
-        if h[i] <= 0.0:
-            return STATUS_H, i
-        if i > 0 and x[i] <= x[i - 1]:
-            return STATUS_ORDER, i
-    return STATUS_OK, -1
+def check_particle(x, rho, u, h, i):
+    """The first stability criterion particle i violates (STATUS_OK when none)."""
+    if not (math.isfinite(x[i]) and math.isfinite(rho[i]) and math.isfinite(u[i])
+            and math.isfinite(h[i])):
+        return STATUS_NONFINITE
+    if rho[i] <= 0.0:
+        return STATUS_RHO
+    if h[i] <= 0.0:
+        return STATUS_H
+    if i > 0 and x[i] <= x[i - 1]:
+        return STATUS_ORDER
+    return STATUS_OK
+
+
+@njit(cache=True)
+def state_is_sound(x, rho, u, h):
+    """True when no particle violates a stability criterion (branch-free, fast)."""
+    ok = True
+    for i in range(x.size):
+        # v - v == 0 is False for inf and nan
+        ok &= (x[i] - x[i] == 0.0) & (u[i] - u[i] == 0.0) & (rho[i] > 0.0) & (h[i] > 0.0)
+        ok &= (rho[i] < math.inf) & (h[i] < math.inf)
+    for i in range(1, x.size):
+        ok &= x[i] > x[i - 1]
+    return ok
 
 
 @njit(cache=True)
 def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
-            pair_i, pair_j, pair_ei, pair_ej, rho, u, h, p, omega, drho, du,
-            variable_h, viscosity, mass_flux):
+            pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux):
     """`nsteps` leapfrog steps of eqs. (19c-f), in place.
 
     State on entry: x^k, (rho, u)^(k-1/2) and the rates of step k-1 taken with
@@ -207,8 +212,7 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
     (rho, u)^(k+1/2) (19e) and x^(k+1) (19f). The step length may change
     between calls; the kick then spans (dt_prev + dt)/2.
     The predicted state is checked before it is used.
-    Returns (steps done, status, particle); rho, u, h, p hold the last
-    predicted state.
+    Returns (steps done, status, particle); status -1 asks for larger pair buffers.
     """
     n = x.size
     for step in range(nsteps):
@@ -218,12 +222,14 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             u[i] = u_half[i] + half * du_prev[i]
             if len(variable_h):
                 h[i] = eta * mass[i] / rho[i]
-        status, bad = check_state(x, rho, u, h)
-        if status != STATUS_OK:
-            return step, status, bad
+        if not state_is_sound(x, rho, u, h):
+            for i in range(n):
+                status = check_particle(x, rho, u, h, i)
+                if status != STATUS_OK:
+                    return step, status, i
         npairs = compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa,
-                               alpha_u, beta, alpha_rho, pair_i, pair_j, pair_ei, pair_ej,
-                               p, omega, drho, du, variable_h, viscosity, mass_flux)
+                               alpha_u, beta, alpha_rho, pairs, work, drho, du,
+                               variable_h, viscosity, mass_flux)
         if npairs < 0:
             return step, -1, -1
         kick = 0.5 * (dt_prev + dt)

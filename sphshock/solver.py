@@ -129,15 +129,14 @@ class _State:
         self.rho = particles.rho.copy()
         self.u = particles.u.copy()
         self.h = num.eta * particles.mass / particles.rho
-        self.p = np.zeros(n)
-        self.omega = np.ones(n)
+        self.work = tuple(np.zeros(n) for _ in range(7))    # see kernels.compute_rates
         self.drho = np.zeros(n)
         self.du = np.zeros(n)
         self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
 
     def allocate_pairs(self, capacity: int) -> None:
         self.pairs = (np.empty(capacity, np.int64), np.empty(capacity, np.int64),
-                      np.empty(capacity), np.empty(capacity))
+                      np.empty(capacity), np.empty(capacity))    # i, j, exp(-q_i^2), exp(-q_j^2)
 
     def synchronised(self, plan: EffectsPlan, eta: float) -> dict:
         """(rho, u)^k from the half step and the last rates, as in eq. (19c)."""
@@ -219,8 +218,8 @@ def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, in
         steps, status, bad = kernels.advance(
             state.x, state.rho_half, state.u_half, state.drho_prev, state.du_prev,
             state.dt_prev, dt, nsteps - total, state.mass, state.rho0, state.inv_ca,
-            state.sound, *state.params, *state.pairs, state.rho, state.u, state.h, state.p,
-            state.omega, state.drho, state.du, *flags)
+            state.sound, *state.params, state.pairs, state.work, state.rho, state.u, state.h,
+            state.drho, state.du, *flags)
         total += steps
         if steps:
             state.dt_prev = dt
