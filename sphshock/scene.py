@@ -123,7 +123,7 @@ class Scene(_Strict):
                 problems.append(f"output_times.{k}: {t} is outside [0, t_end = {self.t_end}]")
         if list(self.output_times) != sorted(self.output_times):
             problems.append("output_times: list the times in increasing order")
-        if self.numerics.dt is not None:
+        if self.numerics.dt is not None and not problems:
             limit = self.cfl_limit()
             if self.numerics.dt > limit:
                 problems.append(f"numerics.dt: {self.numerics.dt:g} is above the CFL limit (20) "

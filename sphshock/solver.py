@@ -148,6 +148,30 @@ class _State:
                 "p": eos.pressure(rho, self.rho0, 1.0 / self.inv_ca)}
 
 
+def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None):
+    """The Numba rates (D rho/Dt, Du/Dt) and Omega of one state, outside the time loop.
+
+    For tests and benchmarks; `h` is needed only when variable_h is off.
+    """
+    n = x.size
+    h = np.array(h if h is not None else numerics.eta * mass / rho, dtype=float)
+    work = tuple(np.zeros(n) for _ in range(7))
+    drho, du = np.zeros(n), np.zeros(n)
+    capacity = n * 16
+    while True:
+        pairs = (np.empty(capacity, np.int64), np.empty(capacity, np.int64),
+                 np.empty(capacity), np.empty(capacity))
+        npairs = kernels.compute_rates(
+            np.asarray(x, float), np.asarray(u, float), np.asarray(rho, float), h,
+            np.asarray(mass, float), np.asarray(rho0, float), 1.0 / np.asarray(Ca, float),
+            eos.sound_speed(np.asarray(Ca, float)), numerics.eta, numerics.kappa,
+            numerics.alpha_u, numerics.beta, numerics.alpha_rho, pairs, work, drho, du,
+            *plan.kernel_flags())
+        if npairs >= 0:
+            return drho, du, work[1].copy()
+        capacity *= 4
+
+
 def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
     m = particles.mass
     energy = np.sum(m * (0.5 * state["u"] ** 2

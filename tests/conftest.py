@@ -1,0 +1,21 @@
+"""Shared fixtures: the paper's benchmark run once per test session and reused."""
+
+import functools
+
+import pytest
+
+from sphshock.effects import plan_effects
+from sphshock.scene import load_scene
+from sphshock.solver import run
+
+
+@functools.lru_cache(maxsize=None)
+def cached_run(name: str, *overrides: str):
+    scene = load_scene(name, list(overrides))
+    return run(scene, plan_effects(scene), progress=False)
+
+
+@pytest.fixture(scope="session")
+def paper_runs():
+    """zisis2013 at n_l = 400 with viscosity only (alpha_rho = 0) and with alpha_rho = 0.4."""
+    return {alpha: cached_run("zisis2013", f"numerics.alpha_rho={alpha}") for alpha in (0.0, 0.4)}

@@ -1,0 +1,90 @@
+"""The Numba kernels against mathematics and against a plain all-pairs NumPy evaluation."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from sphshock import allpairs, kernels
+from sphshock.effects import EFFECTS, EffectsPlan
+from sphshock.scene import Numerics
+from sphshock.solver import evaluate_rates
+
+
+def test_gaussian_integrates_to_one_and_peaks_at_one_over_h_sqrt_pi():
+    h = 0.37
+    total, _ = quad(lambda r: kernels.gaussian(r, h), -10 * h, 10 * h)
+    assert total == pytest.approx(1.0, abs=1e-12)
+    assert kernels.gaussian(0.0, h) == pytest.approx(1 / (h * math.sqrt(math.pi)), rel=1e-15)
+
+
+def test_truncation_at_kappa_4_drops_less_than_e_minus_16():
+    h = 1.0
+    tail, _ = quad(lambda r: kernels.gaussian(r, h), 4 * h, 40 * h)
+    assert 2 * tail < math.exp(-16)
+
+
+def random_state(n=60, seed=1):
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(0.0, 1.0, n))
+    x += np.arange(n) * 1e-3                       # keep particles apart
+    materials = rng.integers(0, 3, n)
+    rho0 = np.array([1.0, 0.5, 2.0])[materials]
+    Ca = np.array([1.0, 0.25, 4.0])[materials]
+    rho = rho0 * rng.uniform(0.7, 1.6, n)
+    u = rng.normal(0.0, 0.5, n)
+    mass = rho0 * np.gradient(x)
+    return x, u, rho, mass, rho0, Ca
+
+
+def plan(variable_h=True, viscosity=True, mass_flux=True):
+    return EffectsPlan(variable_h, viscosity, mass_flux, {e: "test" for e in EFFECTS})
+
+
+@pytest.mark.parametrize("switches", [(True, True, True), (True, False, False),
+                                      (False, True, True), (False, False, True)])
+def test_numba_rates_equal_all_pairs_numpy(switches):
+    x, u, rho, mass, rho0, Ca = random_state()
+    numerics = Numerics(kappa=12.0, alpha_rho=0.4, alpha_u=1.0, beta=2.0, eta=1.2)
+    h_fixed = 1.2 * mass / rho0
+    drho, du, omega = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan(*switches),
+                                     h=None if switches[0] else h_fixed)
+    ref_drho, ref_du, ref_omega, _ = allpairs.rates(
+        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.4,
+        variable_h=switches[0], viscosity=switches[1], mass_flux=switches[2], h=h_fixed)
+    scale_rho, scale_u = np.abs(ref_drho).max(), np.abs(ref_du).max()
+    assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, np.abs(drho - ref_drho).max()
+    assert np.abs(du - ref_du).max() <= 1e-12 * scale_u, np.abs(du - ref_du).max()
+    assert np.allclose(omega, ref_omega, rtol=1e-12, atol=0)
+
+
+def test_rates_conserve_momentum_pair_by_pair():
+    x, u, rho, mass, rho0, Ca = random_state(seed=4)
+    _, du, _ = evaluate_rates(x, u, rho, mass, rho0, Ca, Numerics(), plan())
+    assert abs(np.sum(mass * du)) <= 1e-13 * np.sum(mass * np.abs(du))
+
+
+def test_uniform_state_at_rest_does_not_move():
+    n = 200
+    x = np.arange(n) / n
+    rho0 = np.ones(n)
+    mass = rho0 / n
+    drho, du, omega = evaluate_rates(x, np.zeros(n), rho0.copy(), mass, rho0, np.ones(n),
+                                     Numerics(), plan())
+    assert np.all(drho == 0) and np.all(du == 0)
+    interior = slice(20, -20)
+    # Omega - 1 = -(h/rho) sum_j m_j dW/dh is the h-derivative of the lattice sum of W, which
+    # differs from 1 only by aliasing, ~2 exp(-pi^2 eta^2) (Poisson summation): with
+    # eta = 1.2 that gives Omega - 1 = -4 pi^2 eta^2 exp(-pi^2 eta^2) = -3.9e-5.
+    eta = 1.2
+    expected = 1 - 4 * np.pi ** 2 * eta ** 2 * np.exp(-np.pi ** 2 * eta ** 2)
+    assert np.allclose(omega[interior], expected, rtol=1e-6)
+
+
+def test_pair_buffer_overflow_is_reported_not_written_past():
+    x, u, rho, mass, rho0, Ca = random_state(n=30)
+    h = 1.2 * mass / rho
+    tiny = (np.empty(3, np.int64), np.empty(3, np.int64), np.empty(3), np.empty(3))
+    npairs = kernels.build_pairs(x, h, 1 / h, 4.0, mass, *tiny, np.zeros(30), kernels.ON)
+    assert npairs == -1

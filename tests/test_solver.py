@@ -1,0 +1,103 @@
+"""The scheme on the paper's benchmark, conservation, symmetries, and the failure path."""
+
+import numpy as np
+import pytest
+
+from sphshock.effects import plan_effects
+from sphshock.scene import load_scene
+from sphshock.solver import make_particles, run
+
+
+def state_at(result, t):
+    return result.states[result.times.index(t)]
+
+
+def test_particles_follow_eq_18():
+    scene = load_scene("zisis2013")
+    particles = make_particles(scene)
+    assert particles.count == 440
+    assert np.allclose(np.diff(particles.x), 1 / 400)
+    beta = particles.material == scene.material_names.index("beta")
+    assert np.allclose(particles.x[beta][[0, -1]], [0.7, 0.9 - 1 / 400])
+    assert np.allclose(particles.mass[beta], 0.5 / 400)
+    assert np.allclose(particles.u[particles.x < 0.5], 1.0)
+
+
+def test_momentum_is_conserved_to_round_off(paper_runs):
+    for result in paper_runs.values():
+        assert result.completed
+        assert result.times[-1] == pytest.approx(0.35)
+        j = np.array([d.momentum for d in result.history])
+        assert np.max(np.abs(j - j[0]) / abs(j[0])) <= 1e-12
+
+
+def test_energy_is_only_dissipated(paper_runs):
+    for result in paper_runs.values():
+        e = np.array([d.energy for d in result.output_diagnostics])
+        assert np.all(e <= e[0] * (1 + 1e-12))
+        assert e[-1] < e[0]
+
+
+def contact_spread(result, t, particles, quantity):
+    state = state_at(result, t)
+    values = state[quantity][particles]
+    return values.max() - values.min()
+
+
+def test_mass_flux_removes_interface_oscillations(paper_runs):
+    """Spread of p at the alpha|beta interface (t = 0.2) and of rho at gamma|alpha (t = 0.1)."""
+    near_alpha_beta = slice(280 - 5, 280 + 5)       # particles within 5 of the interface
+    near_gamma_alpha = slice(200 - 5, 200 + 5)
+    p_spread = {a: contact_spread(r, 0.2, near_alpha_beta, "p") for a, r in paper_runs.items()}
+    rho_spread = {a: contact_spread(r, 0.1, near_gamma_alpha, "rho") for a, r in paper_runs.items()}
+    print(f"p spread at alpha|beta: {p_spread}; rho spread at gamma|alpha: {rho_spread}")
+    assert p_spread[0.0] >= 3 * p_spread[0.4]
+    assert rho_spread[0.0] >= 3 * rho_spread[0.4]
+
+
+def symmetric_collision():
+    return load_scene("homogeneous", [
+        "layers.0.x=[0.0, 0.5]", "layers.0.u=1.0", "layers.1.x=[0.5, 1.0]", "layers.1.u=-1.0",
+        "t_end=0.1", "output_times=[0.05, 0.1]", "n_per_length=200"])
+
+
+def test_mirror_symmetry_of_a_symmetric_impact():
+    result = run(symmetric_collision(), progress=False)
+    state = state_at(result, 0.1)
+    centre = 0.5 * (1.0 - 1 / 200)                   # particles sit at i/200, i = 0..199
+    assert np.allclose(state["x"] - centre, -(state["x"][::-1] - centre), atol=1e-12)
+    assert np.allclose(state["u"], -state["u"][::-1], atol=1e-11)
+    assert np.allclose(state["rho"], state["rho"][::-1], rtol=1e-11)
+    assert state["rho"].max() > 1.5                  # there was a real collision
+
+
+def test_galilean_invariance():
+    base = symmetric_collision()
+    shifted = load_scene("homogeneous", [
+        "layers.0.x=[0.0, 0.5]", "layers.0.u=1.75", "layers.1.x=[0.5, 1.0]", "layers.1.u=-0.25",
+        "t_end=0.1", "output_times=[0.05, 0.1]", "n_per_length=200"])
+    a = state_at(run(base, progress=False), 0.1)
+    b = state_at(run(shifted, progress=False), 0.1)
+    assert np.allclose(b["x"] - 0.75 * 0.1, a["x"], atol=1e-11)
+    assert np.allclose(b["u"] - 0.75, a["u"], atol=1e-10)
+    assert np.allclose(b["rho"], a["rho"], rtol=1e-10)
+
+
+def test_time_step_above_the_limit_forced_past_validation_stops_clearly():
+    scene = load_scene("zisis2013", ["n_per_length=100"])
+    scene = scene.model_copy(update={"numerics": scene.numerics.model_copy(update={"dt": 0.05})})
+    result = run(scene, plan_effects(scene), progress=False)
+    assert not result.completed
+    failure = result.failure
+    assert "unstable at t =" in failure["message"] and "particle" in failure["message"]
+    assert failure["step"] > 0 and 0 <= failure["particle"] < result.particles.count
+    assert result.times and result.times[-1] < failure["time"]   # outputs before are kept
+    assert all(np.isfinite(s["rho"]).all() for s in result.states)
+
+
+def test_output_times_are_hit_exactly_with_a_cfl_time_step():
+    scene = load_scene("homogeneous", ["numerics.dt=null", "numerics.cfl=0.3", "t_end=0.05",
+                                       "output_times=[0.0123, 0.05]", "n_per_length=100"])
+    result = run(scene, progress=False)
+    assert result.times == [0.0, 0.0123, 0.05]
+    assert result.completed
