@@ -47,7 +47,7 @@ def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omeg
     Particles are ordered in x, so the scan from i stops at the first j beyond
     kappa * max(h): O(N) per step. For each pair it stores exp(-(r/h_i)^2) and
     exp(-(r/h_j)^2), the only transcendental work of a step; each is computed
-    once per pair and reused by the rate pass.
+    once per pair (once only when h_i = h_j) and reused by the rate pass.
 
     With variable_h it also sums the Omega_i of eq. (12), with dh/drho = -h/rho
     of eq. (11) and dW/dh = W (2 q^2 - 1)/h for the Gaussian:
@@ -74,9 +74,13 @@ def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omeg
                 if npairs == capacity:
                     return -1
                 qi2 = (r * inv_h[i]) ** 2
-                qj2 = (r * inv_h[j]) ** 2
                 ei = math.exp(-qi2)
-                ej = math.exp(-qj2)
+                if inv_h[j] == inv_h[i]:          # equal h (at rest, or h constant): reuse
+                    qj2 = qi2
+                    ej = ei
+                else:
+                    qj2 = (r * inv_h[j]) ** 2
+                    ej = math.exp(-qj2)
                 pair_i[npairs] = i
                 pair_j[npairs] = j
                 pair_ei[npairs] = ei
@@ -89,13 +93,13 @@ def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omeg
 
 
 @njit(cache=True)
-def pair_rates(x, u, p, sound, mass, rho, inv_h, inv_rho, vol, cont, p_omega,
+def pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
                alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
                viscosity, mass_flux):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
-    Per particle (from `compute_rates`): inv_rho = 1/rho, vol = m/rho,
-    cont = rho/Omega, p_omega = p/Omega. Every pair term is added to i and
+    Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
+    vol = m/rho, cont = rho/Omega, p_omega = p/Omega. Every pair term is added to i and
     subtracted (with the mass of the other particle) from j, so total momentum
     is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
     r_ij = sign(x_i - x_j) = -1 and dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
@@ -107,8 +111,8 @@ def pair_rates(x, u, p, sound, mass, rho, inv_h, inv_rho, vol, cont, p_omega,
         i = pair_i[k]
         j = pair_j[k]
         r = x[j] - x[i]
-        dwi = 2.0 * r * inv_h[i] ** 3 * INV_SQRT_PI * pair_ei[k]    # dW_ij(h_i)/dx_i
-        dwj = 2.0 * r * inv_h[j] ** 3 * INV_SQRT_PI * pair_ej[k]    # dW_ij(h_j)/dx_i
+        dwi = r * grad[i] * pair_ei[k]            # dW_ij(h_i)/dx_i
+        dwj = r * grad[j] * pair_ej[k]            # dW_ij(h_j)/dx_i
         du_ij = u[i] - u[j]
         # (13): continuity with the Omega correction
         drho[i] += cont[i] * vol[j] * du_ij * dwi
@@ -140,19 +144,21 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
                   alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
-    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = seven arrays of
-    length N, filled here: p, Omega, 1/h, 1/rho, m/rho, rho/Omega, p/Omega.
+    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = eight arrays of
+    length N, filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
+    p/Omega.
     With variable_h off, h is left as given and Omega = 1.
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
     pair_i, pair_j, pair_ei, pair_ej = pairs
-    p, omega, inv_h, inv_rho, vol, cont, p_omega = work
+    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega = work
     n = x.size
     for i in range(n):
         if len(variable_h):
             h[i] = eta * mass[i] / rho[i]
         p[i] = (rho[i] - rho0[i]) * inv_ca[i]
         inv_h[i] = 1.0 / h[i]
+        grad[i] = 2.0 * INV_SQRT_PI * inv_h[i] ** 3
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = mass[i] * inv_rho[i]
     npairs = build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omega,
@@ -166,7 +172,7 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
             omega[i] = 1.0
         cont[i] = rho[i] / omega[i]
         p_omega[i] = p[i] / omega[i]
-    pair_rates(x, u, p, sound, mass, rho, inv_h, inv_rho, vol, cont, p_omega,
+    pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
                alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
                viscosity, mass_flux)
     return npairs

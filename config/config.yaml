@@ -1,0 +1,67 @@
+# The default sweep: `snakemake -j2` runs it in a few minutes on two cores.
+# A larger study is one file away: `snakemake --configfile config/full.yaml -j N`
+# (a --configfile replaces the lists below and adds to the mappings).
+#
+# How a case becomes a scene (sphshock/study.py):
+#   layers of material alpha are the outer material (rho0 = 1, Ca = 1), layers of beta
+#   the inner one; beta gets Ca = Ca_ratio and rho0 = density_ratio (times alpha's);
+#   density_ratio: matched_impedance means rho0 = sqrt(Ca_ratio), so that the acoustic
+#   impedance rho0*c = rho0/sqrt(Ca) of beta equals alpha's (the paper's benchmark:
+#   Ca ratio 0.25, density ratio 0.5); a list of numbers makes density_ratio an axis.
+#   The time step follows the resolution: numerics.dt = null, numerics.cfl = time_step.cfl.
+
+t_end: 0.35
+output_times: [0.1, 0.2, 0.35]
+time_step:
+  cfl: 0.1            # safety factor of eq. (20); 0.1 gives dt = 1e-4 at n = 400 (zisis2013)
+overrides: {}         # further scene keys for every case, e.g. {numerics.alpha_u: 1.0}
+
+layouts:
+  sandwich:
+    scene: zisis2013  # projectile gamma | alpha [0.5,0.7) | beta [0.7,0.9) | alpha [0.9,1.1)
+  bilayer:
+    scene: bilayer    # gamma | alpha [0.5,0.7) | beta [0.7,1.1)
+  gap:
+    scene: gap        # gamma | alpha [0.5,0.7) | vacuum | beta [0.9,1.1): free surfaces
+  stack:
+    scene: zisis2013  # gamma | six layers of 0.1, alpha and beta alternating, on [0.5,1.1)
+    stack: {layers: 6, x: [0.5, 1.1], materials: [alpha, beta]}
+
+grids:
+  # alpha_rho x Ca ratio x layout at one resolution: where is alpha_rho best, where unstable?
+  - name: dissipation
+    layout: [sandwich, bilayer, gap, stack]
+    Ca_ratio: [0.0001, 0.01, 0.25, 4.0, 100.0]
+    density_ratio: matched_impedance
+    alpha_rho: [0.0, 0.1, 0.2, 0.4, 0.8]
+    n_per_length: [200]
+  # strongly reflecting interfaces: the density ratio as an axis at the paper's Ca ratio
+  - name: reflection
+    layout: [sandwich]
+    Ca_ratio: [0.25]
+    density_ratio: [0.001, 0.01, 0.1, 0.5, 2.0]
+    alpha_rho: [0.0, 0.4]
+    n_per_length: [200]
+  # accuracy and cost against resolution for the paper's case
+  - name: resolution
+    layout: [sandwich]
+    Ca_ratio: [0.25]
+    density_ratio: matched_impedance
+    alpha_rho: [0.0, 0.4]
+    n_per_length: [100, 200, 400, 800, 1600]
+
+summary:
+  margin_h: 4         # plateau interiors exclude this many smoothing lengths at each end
+
+figures:
+  n_per_length: 200   # resolution of the error-vs-alpha_rho and stability figures
+  momentum_alpha_rho: [0.0, 0.4]   # the momentum-drift figure shows the runs with these alpha_rho
+
+# Figs. 2-6 of the paper: profiles of the benchmark at n = 400 (needs sphshock.figures)
+paper_profiles:
+  layout: sandwich
+  n_per_length: 400
+  Ca_ratio: 0.25
+  density_ratio: 0.5
+  alpha_rho: [0.0, 0.4]
+  times: [0.1, 0.2, 0.35]

@@ -1,0 +1,494 @@
+"""The study: a workflow config expanded into cases, each a scene, its overrides and a path.
+
+A config (``config/config.yaml``, checked against
+``workflow/schemas/config.schema.yaml``) declares
+
+- ``layouts``: the layer geometries. Each names a base scene (a built-in name or a
+  YAML path) and may replace its layers (``layers:`` a list, or ``stack:`` equal
+  layers alternating between two materials). Layers of material ``alpha`` are the
+  *outer* material, layers of ``beta`` the *inner* one.
+- ``grids``: one or more products of the axes ``layout``, ``n_per_length``,
+  ``Ca_ratio``, ``density_ratio`` and ``alpha_rho``. The study is the union of the
+  grids; a case that two grids share is run once.
+
+How a case becomes a scene (the rule the workflow documents):
+
+- ``materials.beta.Ca = Ca_ratio * materials.alpha.Ca`` and
+  ``materials.beta.rho0 = density_ratio * materials.alpha.rho0`` (alpha is
+  rho0 = 1, Ca = 1 in every built-in scene, so the ratios are beta's values);
+- ``density_ratio: matched_impedance`` (the default) sets
+  ``density_ratio = sqrt(Ca_ratio)`` (6 significant digits): the acoustic impedance
+  rho0 c = rho0 / sqrt(Ca) of beta equals alpha's, as in the paper's benchmark
+  (Ca ratio 0.25, density ratio 0.5); a list of numbers makes it an axis instead,
+  which brings in the strongly reflecting interfaces;
+- ``numerics.alpha_rho`` and ``n_per_length`` from the axes; ``numerics.dt = null`` and
+  ``numerics.cfl`` from ``time_step.cfl``, so the time step follows the resolution
+  (cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013);
+- ``t_end`` and ``output_times`` of the config, then the layout's and the config's
+  ``overrides`` (dotted scene keys).
+
+Each case has one path, ``layout~L/n_per_length~N/Ca_ratio~C/density_ratio~D/alpha_rho~A``
+(values written as Python prints them), under ``results/runs/`` (``.nc``), ``logs/runs/``
+and ``results/benchmarks/runs/``. This module never imports Snakemake; the
+workflow calls it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import re
+import sys
+import warnings
+from dataclasses import asdict, dataclass
+from functools import cached_property
+from pathlib import Path
+
+from .scene import Scene, SceneError, builtin_names, load_scene, scene_from_dict
+
+AXES = ("layout", "n_per_length", "Ca_ratio", "density_ratio", "alpha_rho")
+FLOAT_AXES = ("Ca_ratio", "density_ratio", "alpha_rho")
+MATCHED_IMPEDANCE = "matched_impedance"
+OUTER, INNER = "alpha", "beta"
+
+RUN_DIR = "results/runs"
+LOG_DIR = "logs/runs"
+BENCHMARK_DIR = "results/benchmarks/runs"
+
+# The package modules a run executes: a change in any of them makes the runs stale.
+RUN_MODULES = ("__init__.py", "__main__.py", "cli.py", "scene.py", "eos.py", "effects.py",
+               "kernels.py", "solver.py", "io.py")
+
+# Numbers as they may appear in a path: what Python's repr of a float or int gives.
+NUMBER_PATTERN = r"[0-9]+(\.[0-9]+)?(e[-+][0-9]+)?"
+
+# Cost model for the scheduler's runtime request (SLURM): particle-steps per second
+# a job is assumed to reach at least (the kernels reach ~1e7 on one core).
+ASSUMED_PARTICLE_STEPS_PER_SECOND = 2.0e6
+
+
+class StudyError(ValueError):
+    """A config that cannot be expanded into runnable cases, with the reasons."""
+
+
+# --- values and paths --------------------------------------------------------------------
+
+def format_value(value) -> str:
+    """A grid value as it appears in a path: floats and ints as Python prints them."""
+    if isinstance(value, bool):
+        raise TypeError(f"{value!r}: a grid value cannot be a boolean")
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def yaml_value(value) -> str:
+    """A value written so that YAML (as `sphshock run --set` parses it) reads it back.
+
+    JSON is nearly YAML, except that PyYAML reads ``1e-05`` (no dot) as a string;
+    such floats are written ``1.0e-05``.
+    """
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise StudyError(f"{value!r}: not a finite number")
+        text = repr(value)
+        if "e" in text and "." not in text.split("e")[0]:
+            mantissa, exponent = text.split("e")
+            text = f"{mantissa}.0e{exponent}"
+        return text
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(yaml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(str(k))}: {yaml_value(v)}"
+                               for k, v in value.items()) + "}"
+    raise StudyError(f"{value!r}: cannot be written as a scene override")
+
+
+def matched_density(Ca_ratio: float) -> float:
+    """The density ratio that keeps the impedance rho0/sqrt(Ca) equal: sqrt(Ca_ratio)."""
+    return float(f"{math.sqrt(Ca_ratio):.6g}")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One simulation: a point of the grid."""
+    layout: str
+    n_per_length: int
+    Ca_ratio: float
+    density_ratio: float
+    alpha_rho: float
+
+    @property
+    def stem(self) -> str:
+        """The path naming the parameters, without directory or suffix."""
+        return "/".join(f"{axis}~{format_value(getattr(self, axis))}" for axis in AXES)
+
+    @property
+    def run_path(self) -> str:
+        return f"{RUN_DIR}/{self.stem}.nc"
+
+    @property
+    def log_path(self) -> str:
+        return f"{LOG_DIR}/{self.stem}.log"
+
+    @property
+    def benchmark_path(self) -> str:
+        return f"{BENCHMARK_DIR}/{self.stem}.tsv"
+
+    @property
+    def impedance_ratio(self) -> float:
+        """rho0 c of beta over that of alpha (c = Ca^-1/2)."""
+        return self.density_ratio / math.sqrt(self.Ca_ratio)
+
+    def params(self) -> dict:
+        return asdict(self)
+
+
+def path_pattern(directory: str = RUN_DIR, suffix: str = ".nc") -> str:
+    """The wildcard pattern of a case's path, e.g. for a Snakemake output."""
+    return f"{directory}/" + "/".join(f"{axis}~{{{axis}}}" for axis in AXES) + suffix
+
+
+def parse_stem(path: str | Path) -> dict:
+    """The parameters named by a case's path (``.../layout~x/.../alpha_rho~0.4.nc``)."""
+    values = {}
+    for part in Path(path).with_suffix("").parts:
+        key, sep, text = part.partition("~")
+        if sep and key in AXES:
+            values[key] = text
+    missing = [axis for axis in AXES if axis not in values]
+    if missing:
+        raise StudyError(f"{path}: not a case path (missing {', '.join(missing)})")
+    return {"layout": values["layout"], "n_per_length": int(values["n_per_length"]),
+            **{axis: float(values[axis]) for axis in FLOAT_AXES}}
+
+
+# --- the study ------------------------------------------------------------------------------
+
+class Study:
+    """A validated config: its layouts, its cases and how each case is run.
+
+    `config` is the workflow's config dictionary (after schema validation, which
+    fills the defaults); `workdir` is where relative scene paths are resolved.
+    """
+
+    def __init__(self, config: dict, workdir: str | Path = "."):
+        self.config = config
+        self.workdir = Path(workdir)
+        self.layouts = dict(config["layouts"])
+        self._check_references()
+        self.cases, self.grids_of = self._expand()
+        self.check_scenes()
+
+    # --- expansion ---------------------------------------------------------------------
+    @property
+    def layout_names(self) -> list[str]:
+        return list(self.layouts)
+
+    def _check_references(self) -> None:
+        problems = []
+        names = [grid["name"] for grid in self.config["grids"]]
+        for name in sorted({n for n in names if names.count(n) > 1}):
+            problems.append(f"grids: the name {name!r} is used twice; give each grid its own name")
+        for k, grid in enumerate(self.config["grids"]):
+            for layout in grid["layout"]:
+                if layout not in self.layouts:
+                    problems.append(f"grids[{k}] ({grid['name']}).layout: unknown layout "
+                                    f"{layout!r}; define it under layouts (known: "
+                                    f"{', '.join(self.layouts)})")
+        for name, layout in self.layouts.items():
+            if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
+                problems.append(f"layouts.{name}: use letters, digits, '-' and '_' in a layout "
+                                "name (it becomes part of a path)")
+            if "layers" in layout and "stack" in layout:
+                problems.append(f"layouts.{name}: give either layers or stack, not both")
+        if problems:
+            raise StudyError("; ".join(problems))
+
+    def _expand(self) -> tuple[list[Case], dict]:
+        cases, grids_of = [], {}
+        for grid in self.config["grids"]:
+            densities = grid.get("density_ratio", MATCHED_IMPEDANCE)
+            for layout, n, ca, alpha in itertools.product(
+                    grid["layout"], grid["n_per_length"], grid["Ca_ratio"], grid["alpha_rho"]):
+                ca = float(ca)
+                for d in ([matched_density(ca)] if densities == MATCHED_IMPEDANCE
+                          else [float(v) for v in densities]):
+                    case = Case(layout=layout, n_per_length=int(n), Ca_ratio=ca,
+                                density_ratio=d, alpha_rho=float(alpha))
+                    if case not in grids_of:
+                        cases.append(case)
+                        grids_of[case] = []
+                    if grid["name"] not in grids_of[case]:
+                        grids_of[case].append(grid["name"])
+        return cases, grids_of
+
+    def case_from_wildcards(self, wildcards) -> Case:
+        """The case a path names, refusing a value written other than as Python prints it.
+
+        `wildcards` is a mapping (or Snakemake's wildcards object) of the axes to text.
+        """
+        text = {axis: str(wildcards[axis]) for axis in AXES}
+        if text["layout"] not in self.layouts:
+            raise StudyError(f"layout~{text['layout']}: unknown layout; known: "
+                             f"{', '.join(self.layouts)}")
+        case = Case(layout=text["layout"], n_per_length=int(text["n_per_length"]),
+                    **{axis: float(text[axis]) for axis in FLOAT_AXES})
+        for axis in AXES[1:]:
+            canonical = format_value(getattr(case, axis))
+            if canonical != text[axis]:
+                raise StudyError(f"{axis}~{text[axis]}: write the value as {canonical} "
+                                 "(as Python prints it) so that each case has one path")
+        return case
+
+    # --- scenes ------------------------------------------------------------------------
+    def scene_source(self, layout: str) -> str:
+        """The base scene of a layout: a built-in name, or a path (as given in the config)."""
+        return str(self.layouts[layout]["scene"])
+
+    def scene_file(self, layout: str) -> str | None:
+        """The layout's scene file when it is a file, not a built-in (a workflow input)."""
+        source = self.scene_source(layout)
+        if source in builtin_names() and not (self.workdir / source).exists():
+            return None
+        return source
+
+    @cached_property
+    def _base_scenes(self) -> dict:
+        out = {}
+        for name in self.layouts:
+            source = self.scene_source(name)
+            path = self.workdir / source
+            try:
+                out[name] = load_scene(path if path.exists() else source)
+            except SceneError as err:
+                raise StudyError(f"layouts.{name}.scene: {err}") from None
+        return out
+
+    def layer_list(self, layout: str) -> list[dict] | None:
+        """The layers a layout puts in place of its scene's, or None to keep them."""
+        spec = self.layouts[layout]
+        if "layers" in spec:
+            return [dict(layer) for layer in spec["layers"]]
+        if "stack" not in spec:
+            return None
+        stack = spec["stack"]
+        x0, x1 = (float(v) for v in stack["x"])
+        count = int(stack["layers"])
+        materials = list(stack.get("materials", [OUTER, INNER]))
+        kept = [layer.model_dump(mode="json") for layer in self._base_scenes[layout].layers
+                if layer.x[1] <= x0]
+        edges = [round(x0 + k * (x1 - x0) / count, 12) for k in range(count + 1)]
+        return kept + [{"material": materials[k % len(materials)], "x": [edges[k], edges[k + 1]]}
+                       for k in range(count)]
+
+    def overrides(self, case: Case) -> dict:
+        """The scene overrides of a case, as dotted keys in the order they are applied."""
+        base = self._base_scenes[case.layout]
+        outer = base.materials.get(OUTER)
+        alpha_rho0, alpha_ca = (outer.rho0, outer.Ca) if outer else (1.0, 1.0)
+        out = {}
+        layers = self.layer_list(case.layout)
+        if layers is not None:
+            out["layers"] = layers
+        out["materials.beta.rho0"] = case.density_ratio * alpha_rho0
+        out["materials.beta.Ca"] = case.Ca_ratio * alpha_ca
+        out["n_per_length"] = case.n_per_length
+        out["t_end"] = float(self.config["t_end"])
+        out["output_times"] = [float(t) for t in self.config["output_times"]]
+        out["numerics.alpha_rho"] = case.alpha_rho
+        out["numerics.dt"] = None
+        out["numerics.cfl"] = float(self.config.get("time_step", {}).get("cfl", 0.1))
+        out.update(self.layouts[case.layout].get("overrides") or {})
+        out.update(self.config.get("overrides") or {})
+        return out
+
+    def set_arguments(self, case: Case) -> list[str]:
+        """``--set KEY=VALUE`` arguments of `sphshock run` for a case (not shell-quoted)."""
+        args = []
+        for key, value in self.overrides(case).items():
+            args += ["--set", f"{key}={yaml_value(value)}"]
+        return args
+
+    def shell_arguments(self, case: Case) -> str:
+        import shlex
+        return " ".join(shlex.quote(arg) for arg in self.set_arguments(case))
+
+    def scene(self, case: Case) -> Scene:
+        """The validated scene of a case (what `sphshock run` will build from the arguments)."""
+        base = self._base_scenes[case.layout]
+        data = base.model_dump(mode="json")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            try:
+                return scene_from_dict(data, self.overrides(case), source=case.layout)
+            except UserWarning as warning:
+                raise SceneError(str(warning)) from None
+
+    def check_scenes(self) -> None:
+        """Build one scene per layout and resolution (the ratios cannot make a scene
+        invalid: dt follows the CFL rule), so a bad layout stops the workflow before
+        any job starts. Off-lattice layer edges are errors here, not warnings."""
+        problems = []
+        seen = set()
+        for case in self.cases:
+            if (case.layout, case.n_per_length) in seen:
+                continue
+            seen.add((case.layout, case.n_per_length))
+            try:
+                scene = self.scene(case)
+            except SceneError as err:
+                problems.append(f"layouts.{case.layout} at n_per_length {case.n_per_length}: {err}")
+                continue
+            if not any(layer.material == INNER for layer in scene.layers):
+                problems.append(f"layouts.{case.layout}: no layer of material {INNER!r} (the inner "
+                                "material the Ca and density ratios act on)")
+            if not any(layer.material == OUTER for layer in scene.layers):
+                problems.append(f"layouts.{case.layout}: no layer of material {OUTER!r} (the outer "
+                                "material)")
+        if problems:
+            raise StudyError("; ".join(problems))
+
+    # --- cost estimates for the scheduler --------------------------------------------------
+    def runtime_minutes(self, case: Case) -> int:
+        """A generous wall-time request: particle-steps at a slow rate, plus start-up."""
+        scene = self.scene(case)
+        particles = sum(i1 - i0 for i0, i1 in scene.layer_index_ranges())
+        steps = scene.t_end / scene.time_step()
+        seconds = 60 + 3 * particles * steps / ASSUMED_PARTICLE_STEPS_PER_SECOND
+        return max(5, math.ceil(seconds / 60))
+
+    def memory_mb(self, case: Case) -> int:
+        """Memory request: the interpreter (~300 MB) plus the stored outputs, doubled."""
+        scene = self.scene(case)
+        particles = sum(i1 - i0 for i0, i1 in scene.layer_index_ranges())
+        outputs = len(set([0.0, *scene.output_times, scene.t_end]))
+        return int(1000 + 2 * 8 * 8 * particles * outputs / 1e6)
+
+    # --- the case table ---------------------------------------------------------------------
+    def case_records(self) -> list[dict]:
+        records = []
+        for case in self.cases:
+            records.append({**case.params(), "impedance_ratio": round(case.impedance_ratio, 12),
+                            "grids": ";".join(self.grids_of[case]),
+                            "scene": self.scene_source(case.layout),
+                            "run": case.run_path, "benchmark": case.benchmark_path,
+                            "log": case.log_path,
+                            "overrides": json.dumps(self.overrides(case))})
+        return records
+
+    def write_case_table(self, path: str | Path) -> Path:
+        """The cases as a tab-separated table (one row per case), written atomically."""
+        import pandas as pd
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.tmp")
+        pd.DataFrame(self.case_records()).to_csv(tmp, sep="\t", index=False)
+        tmp.replace(path)
+        return path
+
+    # --- selections used by the figures ----------------------------------------------------
+    def select(self, **values) -> list[Case]:
+        """The cases whose axes equal the given values (a list value means any of them)."""
+        def matches(case):
+            for axis, want in values.items():
+                options = want if isinstance(want, (list, tuple)) else [want]
+                have = getattr(case, axis)
+                if not any(have == (float(o) if axis in FLOAT_AXES else o) for o in options):
+                    return False
+            return True
+        return [case for case in self.cases if matches(case)]
+
+
+def run_sources() -> list[str]:
+    """Absolute paths of the package files a run depends on (modules and built-in scenes)."""
+    root = Path(__file__).resolve().parent
+    files = [root / name for name in RUN_MODULES if (root / name).exists()]
+    files += sorted((root / "scenes").glob("*.yaml"))
+    return [str(f) for f in files]
+
+
+def module_sources(*names: str) -> list[str]:
+    """Absolute paths of the named package modules that exist (e.g. summary, errors)."""
+    root = Path(__file__).resolve().parent
+    return [str(root / f"{name}.py") for name in names if (root / f"{name}.py").exists()]
+
+
+# --- Numba warm-up ----------------------------------------------------------------------
+
+def warm_numba_cache(out: str | Path | None = None) -> dict:
+    """Compile (or load) the kernel for every combination of effects, once.
+
+    Every case uses one of the 2^3 combinations of variable_h, viscosity and
+    mass_flux; compiling all of them (~12 s from a cold cache) before the
+    simulations start means no job compiles, and concurrent jobs only read the
+    cache. `solver.warm_up` holds a file lock while compiling, so two warm-ups
+    (or a job started by hand) never write the cache together.
+    """
+    import time
+    from . import kernels
+    from .solver import warm_up
+    timings = {}
+    start = time.perf_counter()
+    for flags in itertools.product((kernels.ON, kernels.OFF), repeat=3):
+        name = ",".join(f"{effect}={'on' if len(flag) else 'off'}"
+                        for effect, flag in zip(("variable_h", "viscosity", "mass_flux"), flags))
+        timings[name] = warm_up(flags)
+    report = {"total_seconds": time.perf_counter() - start, "variants": timings}
+    if out:
+        out = Path(out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_name(f".{out.name}.tmp")
+        tmp.write_text(json.dumps(report, indent=1) + "\n")
+        tmp.replace(out)
+    return report
+
+
+# --- command line (python -m sphshock.study) ----------------------------------------------
+
+def _load_config(path) -> dict:
+    import yaml
+    return yaml.safe_load(Path(path).read_text())
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sphshock.study",
+                                     description="expand a workflow config into cases")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("cases", help="print the cases of a config (no schema defaults applied)")
+    p.add_argument("config", type=Path)
+    p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
+    p = sub.add_parser("warm", help="compile the Numba kernels for every effects combination")
+    p.add_argument("--out", type=Path, help="write the timings (JSON)")
+    args = parser.parse_args(argv)
+    if args.command == "warm":
+        report = warm_numba_cache(args.out)
+        print(json.dumps(report, indent=1))
+        return 0
+    try:
+        study = Study(_load_config(args.config), workdir=Path.cwd())
+    except StudyError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for case in study.cases:
+        if args.commands:
+            print(f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
+                  f"--accept-unstable {study.shell_arguments(case)}")
+        else:
+            print(case.run_path)
+    print(f"{len(study.cases)} cases", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

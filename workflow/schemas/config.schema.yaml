@@ -1,0 +1,172 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: sphshock parameter study
+description: >
+  The workflow config (config/config.yaml). The study is the union of the grids; each
+  grid is the product of its axes. See sphshock/study.py for how a case becomes a scene.
+type: object
+additionalProperties: false
+required: [t_end, output_times, layouts, grids]
+
+$defs:
+  positive_numbers:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}
+  dotted_overrides:
+    description: scene keys (dotted, as for `sphshock run --set`) and their values
+    type: object
+    propertyNames: {pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z0-9_]+)*$"}
+
+properties:
+  t_end:
+    description: end time of every run (non-dimensional)
+    type: number
+    exclusiveMinimum: 0
+  output_times:
+    description: times at which every run writes its particles (besides 0 and t_end)
+    type: array
+    minItems: 1
+    items: {type: number, minimum: 0}
+  time_step:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      cfl:
+        description: safety factor omega of eq. (20); dt follows the resolution
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.1
+  overrides:
+    $ref: "#/$defs/dotted_overrides"
+    default: {}
+
+  layouts:
+    description: layer geometries by name; alpha layers are outer material, beta inner
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [scene]
+      properties:
+        scene:
+          description: a built-in scene (`sphshock scenes`) or the path of a scene YAML file
+          type: string
+          minLength: 1
+        description: {type: string}
+        layers:
+          description: layers replacing the scene's (as in a scene file)
+          type: array
+          minItems: 1
+          items:
+            type: object
+            required: [material, x]
+        stack:
+          description: replace the scene's layers on [x0, x1) by equal layers of alternating materials
+          type: object
+          additionalProperties: false
+          required: [layers, x]
+          properties:
+            layers: {type: integer, minimum: 1}
+            x:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, minimum: 0}
+            materials:
+              type: array
+              minItems: 1
+              items: {type: string}
+              default: [alpha, beta]
+        overrides:
+          $ref: "#/$defs/dotted_overrides"
+
+  grids:
+    description: products of axes; the study is their union
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, layout, Ca_ratio, alpha_rho, n_per_length]
+      properties:
+        name:
+          type: string
+          pattern: "^[A-Za-z0-9_-]+$"
+        layout:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: string}
+        Ca_ratio:
+          description: Cauchy number of beta over alpha's
+          $ref: "#/$defs/positive_numbers"
+        density_ratio:
+          description: >
+            reference density of beta over alpha's: a list (an axis), or matched_impedance
+            (sqrt(Ca_ratio): equal acoustic impedance rho0*c)
+          default: matched_impedance
+          anyOf:
+            - const: matched_impedance
+            - $ref: "#/$defs/positive_numbers"
+        alpha_rho:
+          description: strength of the dissipative mass flux, eq. (23)
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: number, minimum: 0}
+        n_per_length:
+          description: particles per unit length, eq. (18)
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 1}
+
+  summary:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      margin_h:
+        description: plateau interiors exclude this many smoothing lengths at each end
+        type: number
+        minimum: 0
+        default: 4
+
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_per_length:
+        description: resolution of the error-vs-alpha_rho and stability figures (default the first grid's first)
+        type: integer
+        minimum: 1
+      momentum_alpha_rho:
+        description: alpha_rho values of the runs in the momentum-drift figure
+        type: array
+        items: {type: number, minimum: 0}
+        default: [0.4]
+
+  paper_profiles:
+    description: the paper's benchmark case whose profiles (Figs. 2-6) are drawn
+    type: object
+    additionalProperties: false
+    required: [layout, n_per_length, Ca_ratio, density_ratio, alpha_rho, times]
+    properties:
+      layout: {type: string}
+      n_per_length: {type: integer, minimum: 1}
+      Ca_ratio: {type: number, exclusiveMinimum: 0}
+      density_ratio: {type: number, exclusiveMinimum: 0}
+      alpha_rho:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+      times:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
