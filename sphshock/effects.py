@@ -17,10 +17,6 @@ from .scene import Scene
 
 EFFECTS = ("variable_h", "viscosity", "mass_flux")
 
-# `auto` keeps the smoothing length constant when the predicted largest
-# compression rho/rho0 - 1 stays below this.
-COMPRESSION_THRESHOLD = 0.01
-
 
 @dataclass(frozen=True)
 class EffectsPlan:
@@ -86,10 +82,11 @@ def _auto_mass_flux(scene: Scene):
 
 def _auto_variable_h(scene: Scene):
     compression = predicted_compression(scene)
-    verdict = compression >= COMPRESSION_THRESHOLD
-    word = "above" if verdict else "below"
+    threshold = scene.effects.compression_threshold
+    verdict = compression >= threshold
+    word = "at or above" if verdict else "below"
     return verdict, (f"predicted compression rho/rho0 - 1 = {compression:.3g} is {word} "
-                     f"{COMPRESSION_THRESHOLD:g}")
+                     f"effects.compression_threshold = {threshold:g}")
 
 
 def predicted_compression(scene: Scene) -> float:

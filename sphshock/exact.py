@@ -99,10 +99,10 @@ def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor
     ZL = rhoL * cL
     ZR = rhoR * cR
     Zs = ZL + ZR
-    # a jump at the round-off level of p = (rho - rho0)/Ca (1/Ca = c^2): the acoustic
-    # solution is exact to round-off
-    noise = _EPS * (max(rhoL, rho0L) * cL * cL + max(rhoR, rho0R) * cR * cR)
-    if Zs * abs(pL - pR) + ZL * ZR * abs(du) <= noise * Zs:
+    # Weak jumps: f_K(p) = (p - p_K)/Z_K (1 + O(Ca_K (p - p_K)/rho_K)), so the acoustic
+    # solution errs by about Ca/rho (dp)^2 <= 1e-8 dp <= 1e-16 rho/Ca: exact to round-off.
+    jump = abs(pL - pR) + ZL * ZR / Zs * abs(du)
+    if jump * max(CaL / rhoL, CaR / rhoR) <= 1e-8:
         inv = 1.0 / Zs
         return ((ZR * pL + ZL * pR - ZL * ZR * du) * inv, (ZL * uL + ZR * uR + pL - pR) * inv,
                 _OK, 0)
@@ -111,7 +111,8 @@ def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor
     a_is_floor = True
     b = np.inf
     # the attainable accuracy of p*: round-off of the pressures and velocities involved
-    scale = abs(pL) + abs(pR) + Zh * (abs(uL) + abs(uR)) + noise
+    scale = (abs(pL) + abs(pR) + Zh * (abs(uL) + abs(uR))
+             + _EPS * (max(rhoL, rho0L) / CaL + max(rhoR, rho0R) / CaR))
     p = (ZR * pL + ZL * pR - ZL * ZR * du) / (ZL + ZR)        # acoustic guess
     if not p > a:
         p = a + 0.5 * (max(pL, pR) - a)

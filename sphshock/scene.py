@@ -72,8 +72,10 @@ class Effects(_Strict):
     variable_h: Switch = "on"
     viscosity: Switch = "on"
     mass_flux: Switch = "on"
+    # `auto` keeps h constant when the predicted largest compression rho/rho0 - 1 is below this
+    compression_threshold: float = Field(0.01, ge=0)
 
-    @field_validator("*", mode="before")
+    @field_validator("variable_h", "viscosity", "mass_flux", mode="before")
     @classmethod
     def _yaml_booleans(cls, value):
         if value is True:

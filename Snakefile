@@ -1,0 +1,23 @@
+# sphshock parameter study: alpha_rho x Ca ratio x density ratio x layout x resolution.
+#   snakemake -j2                                   the default sweep (config/config.yaml)
+#   snakemake -j1 results/runs/<case path>.nc       one case
+#   snakemake --configfile config/full.yaml -j8     the larger study
+#   snakemake --report report.html                  the figures as a report
+# The grid expansion lives in sphshock/study.py, the aggregation in sphshock/summary.py.
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/summarize.smk"
+include: "workflow/rules/figures.smk"
+
+
+report: "workflow/report/workflow.rst"
+
+
+rule all:
+    input:
+        all_targets(),
+    default_target: True

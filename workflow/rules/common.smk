@@ -1,0 +1,114 @@
+# Shared helpers: config validation, the study's cases, paths and wildcard constraints.
+# No physics here: the cases come from sphshock.study, the runs from the sphshock CLI.
+
+from snakemake.utils import validate
+
+validate(config, "../schemas/config.schema.yaml")
+
+import importlib.util
+import shlex
+import sys
+
+from snakemake.exceptions import WorkflowError
+
+from sphshock.study import (AXES, NUMBER_PATTERN, Study, StudyError, module_sources,
+                            path_pattern, run_sources, BENCHMARK_DIR, LOG_DIR, RUN_DIR)
+
+try:
+    STUDY = Study(config)
+except StudyError as err:
+    raise WorkflowError(f"config: {err}")
+
+# The package's command line, run by this interpreter (works without an activated venv).
+SPHSHOCK = f"{shlex.quote(sys.executable)} -m sphshock"
+PYTHON = shlex.quote(sys.executable)
+
+# Results follow code changes: the simulation rule takes the package files a run uses
+# as input (Snakemake reruns on a changed script, not on a changed imported module).
+RUN_SOURCES = run_sources()
+SUMMARY_SOURCES = module_sources("study", "summary", "errors", "exact")
+FIGURE_SOURCES = module_sources("summary_figures")
+HAVE_ERRORS = importlib.util.find_spec("sphshock.errors") is not None
+HAVE_PROFILE_FIGURES = importlib.util.find_spec("sphshock.figures") is not None
+
+RUN = path_pattern(RUN_DIR, ".nc")
+RUN_LOG = path_pattern(LOG_DIR, ".log")
+RUN_BENCHMARK = path_pattern(BENCHMARK_DIR, ".tsv")
+CASES_TABLE = "results/cases.tsv"
+SUMMARY_NC = "results/summary.nc"
+SUMMARY_CSV = "results/summary.csv"
+FIGURES = "results/figures"
+
+
+wildcard_constraints:
+    layout="|".join(STUDY.layout_names),
+    n_per_length=r"[0-9]+",
+    Ca_ratio=NUMBER_PATTERN,
+    density_ratio=NUMBER_PATTERN,
+    alpha_rho=NUMBER_PATTERN,
+
+
+def case_of(wildcards):
+    """The case a job's wildcards name (refuses non-canonical numbers such as 0.40)."""
+    try:
+        return STUDY.case_from_wildcards(wildcards)
+    except StudyError as err:
+        raise WorkflowError(str(err))
+
+
+def scene_inputs(wildcards):
+    """A layout's scene file when it is a file (a built-in scene is a package source)."""
+    path = STUDY.scene_file(wildcards.layout)
+    return [path] if path else []
+
+
+def all_runs():
+    return [case.run_path for case in STUDY.cases]
+
+
+def all_benchmarks():
+    return [case.benchmark_path for case in STUDY.cases]
+
+
+def figure_n_per_length():
+    return config["figures"].get("n_per_length", config["grids"][0]["n_per_length"][0])
+
+
+def figure_layouts():
+    """Layouts with cases at the figures' resolution (one error figure each)."""
+    n = figure_n_per_length()
+    return [name for name in STUDY.layout_names if STUDY.select(layout=name, n_per_length=n)]
+
+
+def momentum_runs():
+    return [case.run_path for case in STUDY.select(
+        n_per_length=figure_n_per_length(), alpha_rho=config["figures"]["momentum_alpha_rho"])]
+
+
+def paper_case_path(alpha_rho):
+    spec = config["paper_profiles"]
+    return STUDY.case_from_wildcards({
+        "layout": spec["layout"], "n_per_length": str(spec["n_per_length"]),
+        "Ca_ratio": repr(float(spec["Ca_ratio"])),
+        "density_ratio": repr(float(spec["density_ratio"])),
+        "alpha_rho": repr(float(alpha_rho))}).run_path
+
+
+def profile_figures():
+    if "paper_profiles" not in config or not HAVE_PROFILE_FIGURES:
+        return []
+    return [f"{FIGURES}/profiles/alpha_rho~{float(a)!r}.png"
+            for a in config["paper_profiles"]["alpha_rho"]]
+
+
+def summary_figures():
+    out = [f"{FIGURES}/stability_map.png", f"{FIGURES}/momentum_drift.png",
+           f"{FIGURES}/cost_vs_resolution.png"]
+    if HAVE_ERRORS:
+        out += [f"{FIGURES}/errors_vs_alpha_rho/layout~{name}.png" for name in figure_layouts()]
+        out += [f"{FIGURES}/errors_vs_resolution.png"]
+    return out
+
+
+def all_targets():
+    return [SUMMARY_NC, SUMMARY_CSV, *summary_figures(), *profile_figures()]
