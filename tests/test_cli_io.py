@@ -1,0 +1,83 @@
+"""The command line and the netCDF output: self-describing, atomic, honest about failure."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from sphshock import io
+from sphshock.cli import EXIT_BAD_INPUT, EXIT_UNSTABLE, main
+from sphshock.scene import scene_from_dict
+
+SHORT = ["--set", "t_end=0.02", "--set", "output_times=[0.01]", "--set", "n_per_length=100"]
+
+
+def test_run_writes_a_self_describing_dataset(tmp_path):
+    out = tmp_path / "z.nc"
+    assert main(["run", "zisis2013", "--out", str(out), "--quiet", *SHORT]) == 0
+    with xr.open_dataset(out, engine="netcdf4") as ds:
+        assert ds.sizes["time"] == 3 and ds.sizes["particle"] == 110
+        for name in ("x", "u", "rho", "p", "h", "mass", "material", "momentum",
+                     "momentum_change", "total_mass", "energy", "rho_min", "rho_max",
+                     "h_min", "h_max"):
+            assert ds[name].attrs["units"] == "1" and ds[name].attrs["long_name"], name
+        assert ds.attrs["status"] == "completed" and ds.attrs["completed"] == 1
+        assert ds.attrs["material_names"] == "alpha,beta,gamma"
+        scene = scene_from_dict(yaml.safe_load(ds.attrs["scene"]))
+        assert scene.t_end == 0.02 and scene.n_per_length == 100
+        settings = json.loads(ds.attrs["settings"])
+        assert settings["dt"] == 1e-4 and settings["alpha_rho"] == 0.4
+        assert set(json.loads(ds.attrs["effects"])) == {"variable_h", "viscosity", "mass_flux"}
+        assert ds.attrs["code_version"].startswith("0.1.0")
+        assert ds.attrs["n_steps"] == 200 and ds.attrs["particle_steps_per_second"] > 0
+        assert ds.attrs["wall_seconds"] > 0
+        assert float(ds.total_mass[0]) == pytest.approx(0.5 + 0.2 + 0.1 + 0.2)
+        assert np.all(ds.momentum_change.values <= 1e-12)
+
+
+def test_python_dash_m_and_scenes_listing(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "sphshock", "scenes"], capture_output=True,
+                         text=True, check=True).stdout
+    for name in ("zisis2013", "bilayer", "homogeneous", "gap"):
+        assert name in out
+
+
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "z.nc"
+    code = main(["run", "zisis2013", "--out", str(out), "--set", "numerics.dt=0.5"])
+    err = capsys.readouterr().err.strip()
+    assert code == EXIT_BAD_INPUT
+    assert len(err.splitlines()) == 1 and "numerics.dt" in err
+    assert not out.exists()
+
+
+def test_unstable_run_exits_3_and_keeps_what_it_had(tmp_path, capsys):
+    out = tmp_path / "u.nc"
+    code = main(["run", "zisis2013", "--out", str(out), "--quiet", "--set", "n_per_length=100",
+                 "--set", "effects.viscosity=off", "--set", "output_times=[0.0, 0.1]"])
+    assert code == EXIT_UNSTABLE
+    assert "unstable at t =" in capsys.readouterr().err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"] == "failed"
+        assert ds.attrs["failure_criterion"] and ds.attrs["failure_particle"] >= 0
+        assert list(ds.time.values) == [0.0]           # only the last good output
+    assert main(["run", "zisis2013", "--out", str(out), "--quiet", "--accept-unstable",
+                 "--set", "n_per_length=100", "--set", "effects.viscosity=off"]) == 0
+
+
+def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
+    out = tmp_path / "z.nc"
+    ds = xr.Dataset({"a": ("x", np.arange(3.0))})
+
+    def broken(self, path, **kwargs):
+        open(path, "wb").write(b"half a file")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken)
+    with pytest.raises(OSError):
+        io.write_netcdf(ds, out)
+    assert list(tmp_path.iterdir()) == []
