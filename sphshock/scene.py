@@ -59,6 +59,8 @@ class Numerics(_Strict):
     kappa: float = Field(4.0, gt=0, description="kernel support in units of h")
     dt: Optional[float] = Field(None, gt=0, description="fixed time step")
     cfl: Optional[float] = Field(None, gt=0, le=1, description="safety factor omega of eq. (20)")
+    momentum_tolerance: float = Field(1e-10, gt=0, description="largest relative momentum drift")
+    energy_tolerance: float = Field(1e-3, ge=0, description="largest relative energy rise")
 
     @model_validator(mode="after")
     def _one_time_step_rule(self):

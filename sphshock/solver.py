@@ -219,7 +219,11 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
             if status != kernels.STATUS_OK:
                 result.failure = _failure(status, bad, state, particles, scene, t, step)
                 break
-            result.history.append(diagnostics(state.synchronised(plan, eta), particles, t, step))
+            sample = diagnostics(state.synchronised(plan, eta), particles, t, step)
+            result.history.append(sample)
+            result.failure = _conservation_failure(result.output_diagnostics[0], sample, scene)
+            if result.failure:
+                break
             report(t, scene.t_end, step, time.perf_counter() - wall0)
         if result.failure:
             break
@@ -261,6 +265,27 @@ def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, 
                f"(material {material}; {detail}); outputs up to the last good output time kept")
     return {"time": float(t), "step": int(step), "particle": int(bad),
             "criterion": quantity, "message": message}
+
+
+def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) -> dict | None:
+    """Momentum must stay at round-off, and energy may only be dissipated (SPEC.md).
+
+    Momentum drift is measured against |J(0)|, or against the impact momentum
+    scale sum m |u| when J(0) = 0; energy against E(0) (or that same scale).
+    """
+    num = scene.numerics
+    scale = first.mass * max(abs(layer.u) for layer in scene.layers) or 1.0
+    drift = abs(now.momentum - first.momentum) / (abs(first.momentum) or scale)
+    rise = (now.energy - first.energy) / (abs(first.energy) or scale)
+    if drift > num.momentum_tolerance:
+        criterion = f"momentum drift {drift:.3g} above numerics.momentum_tolerance"
+    elif rise > num.energy_tolerance:
+        criterion = f"mechanical energy rose by {rise:.3g} of E(0), above numerics.energy_tolerance"
+    else:
+        return None
+    return {"time": now.time, "step": now.step, "particle": -1, "criterion": criterion,
+            "message": f"unstable at t = {now.time:.6g} (step {now.step}): {criterion}; "
+                       "outputs up to the last good output time kept"}
 
 
 def _progress_printer(progress):
