@@ -101,17 +101,25 @@ def cmd_scenes(args) -> int:
 def cmd_plan(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     from .effects import plan_effects
-    from .solver import make_particles, output_schedule
+    from .solver import estimate_cost, output_schedule
 
     plan = plan_effects(scene)
-    dt = scene.time_step()
-    n = make_particles(scene).count
-    steps = round(scene.t_end / dt)
-    print(f"scene {scene.name}: {n} particles, {steps} steps of dt = {dt:.4g} "
-          f"(CFL limit (20) {scene.cfl_limit():.4g}, omega = {dt / scene.cfl_limit():.3g})")
-    print(f"outputs at t = {', '.join(f'{t:g}' for t in output_schedule(scene))}")
+    print(f"scene {scene.name}: {scene.description}")
     print("effects:")
     print(plan.summary())
+    dt, limit = scene.time_step(), scene.cfl_limit()
+    print(f"time step: dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
+          f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x")
+    times = output_schedule(scene)
+    print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}")
+    from . import exact
+    for t in times[1:]:
+        print(f"\npredicted waves and plateaus at t = {t:g}:")
+        print(exact.plateau_table(scene, t))
+    cost = estimate_cost(scene, plan)
+    print(f"\nestimated cost: {cost['particles']} particles x {cost['steps']} steps at "
+          f"{cost['ns_per_particle_step']:.0f} ns per particle-step (measured here) = "
+          f"{cost['seconds']:.3g} s")
     return 0
 
 

@@ -307,6 +307,28 @@ def _progress_printer(progress):
     return report
 
 
+def estimate_cost(scene: Scene, plan: EffectsPlan, calibration_steps: int = 30) -> dict:
+    """Particles, steps and the predicted wall time of a run, before it runs.
+
+    The rate comes from timing `calibration_steps` steps of this very scene with
+    this plan's kernel (after compiling or loading it), so it reflects this
+    machine, this resolution and these effects.
+    """
+    particles = make_particles(scene)
+    flags = plan.kernel_flags()
+    warm_up(flags)
+    state = _State(particles, scene)
+    dt = scene.time_step()
+    start = time.perf_counter()
+    _advance(state, dt, calibration_steps, flags)
+    seconds_per_step = (time.perf_counter() - start) / calibration_steps
+    steps = sum(max(0, math.ceil((b - a) / dt - 1e-9))
+                for a, b in zip([0.0, *output_schedule(scene)], output_schedule(scene)))
+    return {"particles": particles.count, "steps": steps, "dt": dt,
+            "ns_per_particle_step": 1e9 * seconds_per_step / particles.count,
+            "seconds": steps * seconds_per_step}
+
+
 # --- compilation --------------------------------------------------------------------
 
 _WARM = set()
