@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Sequence
 
 import numpy as np
@@ -50,8 +50,13 @@ from .scene import Scene, load_scene
 DEFAULT_MIN_DENSITY_FRACTION = 1e-6
 # A wave whose relative density jump is below this is reported as "none" (zero strength).
 ZERO_STRENGTH = 1e-12
-# Default fine resolution of the Godunov reference (cells over the whole target).
+# Default fine resolution of the Godunov reference (cells over the whole target): at most
+# this many, fewer when the stiffest material would make the run long (see
+# `default_reference_cells`).
 DEFAULT_REFERENCE_CELLS = 16000
+# Budget of the default reference: N^2 c_max t_max; zisis2013 to t = 0.35 (c_max = 2) takes
+# the full 16 000 cells (about 3 s with the half-resolution run).
+_REFERENCE_BUDGET = DEFAULT_REFERENCE_CELLS ** 2 * 2.0 * 0.35
 _EPS = 2.220446049250313e-16
 
 # Status codes of the Numba kernels.
@@ -170,7 +175,7 @@ def _mass_flux(p_star, Ca, c, rho_s, p_s):
 
 
 @njit(cache=True)
-def _godunov(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor):
+def _godunov(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, dt_init):
     """First-order Lagrangian Godunov scheme for the layered 1D problem.
 
     Cells are mass elements (mass m_i, one material each). Face k lies between cells k-1
@@ -181,8 +186,11 @@ def _godunov(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor):
         u_i   -= dt/m_i (p*_{i+1} - p*_i),
         tau_i += dt/m_i (u*_a[i+1] - u*_b[i]),   tau = 1/rho,
         x_face += dt u*_face.
-    dt = cfl min_i m_i / W_i, W_i the largest Lagrangian wave speed (mass flux) entering
-    cell i; a gap closes exactly when its two faces meet. Returns the states at out_times
+    The CFL condition is max_i W_i dt / m_i <= cfl, W_i the largest Lagrangian wave speed
+    (mass flux) entering cell i. dt stays at dt_init (or the first step's limit) and is cut,
+    with a margin, only when the condition requires it: each change of dt reshapes the
+    discrete shocks and sends small spurious waves into the plateaus. A gap closes exactly
+    when its two faces meet. Returns the states at out_times
     and (status, step, cell or face, time) of a failure.
     """
     n = mass.size
@@ -208,6 +216,7 @@ def _godunov(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor):
     out_xl = np.empty((n_out, n))
     out_xr = np.empty((n_out, n))
     out_open = np.zeros((n_out, n + 1), dtype=np.bool_)
+    dt_run = dt_init
     any_gap = False
     for k in range(1, n):
         any_gap = any_gap or is_open[k]
@@ -263,7 +272,9 @@ def _godunov(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor):
                 wr[k] = _mass_flux(ps, Ca[k], c[k], r[k], pc[k])
             if k > 0:
                 rate = max(rate, max(wr[i], wl[k]) * inv_m[i])
-        dt = cfl / rate if rate > 0.0 else np.inf
+        if not dt_run > 0.0 or rate * dt_run > cfl:
+            dt_run = 0.8 * cfl / rate
+        dt = dt_run
         if any_gap:
             for k in range(1, n):
                 if is_open[k] and ua[k] > ub[k]:
@@ -484,10 +495,10 @@ def riemann(left: MaterialState | None, right: MaterialState | None, *,
     if status == _CAVITATION:
         raise CavitationError(
             f"no physical solution of the Riemann problem between left {left} and right "
-            f"{right}: the velocity difference u_R - u_L = {right.u - left.u:.6g} pulls the "
-            f"materials apart so fast that the rarefactions would stretch a material below "
-            f"{min_density_fraction:g} of its rho0 (cavitation); the linear EoS with unlimited "
-            f"tension does not describe such a state")
+            f"{right}: the materials are pulled apart (u_R - u_L = {right.u - left.u:.6g}, "
+            f"p_L = {left.p:.6g}, p_R = {right.p:.6g}) so hard that the rarefactions would "
+            f"stretch a material below {min_density_fraction:g} of its rho0 (cavitation); the "
+            f"linear EoS with unlimited tension does not describe such a state")
     if status != _OK:
         raise ExactSolutionError(f"the star-pressure iteration did not converge for left "
                                  f"{left} and right {right}")
@@ -570,7 +581,8 @@ class WavePattern:
     valid_until: the first time the chain stops being exact (a rarefaction fan meets
     another wave, an interface or a free surface; or cavitation); inf if never.
     reason: why it stops. events: a log of the interactions that were solved.
-    impact_pressure: the largest |p*| of the Riemann problems at t = 0 (the scale of p).
+    impact_pressure: the largest |p*| of the Riemann problems at t = 0, or of the first
+    impact if it comes later (a flyer crossing a gap): the scale of p.
     """
 
     def __init__(self, scene: Scene, epochs: list, valid_until: float, reason: str,
@@ -700,7 +712,7 @@ def _sample_regions(scene: Scene, regions: list, idx: np.ndarray, x: np.ndarray,
 _PATTERN_CACHE: dict = {}
 
 
-def wave_pattern(scene: Scene | str, *, max_events: int = 10000,
+def wave_pattern(scene: Scene | str, *, max_events: int = 10000, horizon: float = 1e6,
                  min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION) -> WavePattern:
     """Chain Riemann problems through the layers of a scene (cached per scene).
 
@@ -710,20 +722,23 @@ def wave_pattern(scene: Scene | str, *, max_events: int = 10000,
     (a contact between two layers moves with the material and stays a contact; a free
     surface against vacuum gives p* = 0; two free surfaces meeting close the gap). Shocks are
     straight lines in x-t; a rarefaction fan is a head and a tail line. The chain stops at
-    the first meeting that involves a fan (`valid_until`).
+    the first meeting that involves a fan (`valid_until`), after `max_events` meetings, or
+    at `horizon` (zero-strength waves are dropped, which leaves velocity mismatches below
+    1e-12 c that would close a layer only after ~1e9 time units).
     """
     scene = _as_scene(scene)
-    key = (scene.to_yaml(), max_events, min_density_fraction)
+    key = (_physics_key(scene), max_events, horizon, min_density_fraction)
     if key in _PATTERN_CACHE:
         return _PATTERN_CACHE[key]
-    pattern = _build_pattern(scene, max_events, min_density_fraction)
+    pattern = _build_pattern(scene, max_events, horizon, min_density_fraction)
     if len(_PATTERN_CACHE) > 64:
         _PATTERN_CACHE.clear()
     _PATTERN_CACHE[key] = pattern
     return pattern
 
 
-def _build_pattern(scene: Scene, max_events: int, floor: float) -> WavePattern:
+def _build_pattern(scene: Scene, max_events: int, horizon: float,
+                   floor: float) -> WavePattern:
     ids = iter(range(1 << 60))
     vac = lambda: _Region(next(ids), "vacuum")                       # noqa: E731
     regions, fronts = [vac()], []
@@ -769,6 +784,9 @@ def _build_pattern(scene: Scene, max_events: int, floor: float) -> WavePattern:
         if not meet.size or not np.isfinite(meet.min()):
             break
         t_e = float(meet.min())
+        if t_e > horizon:
+            valid_until, reason = horizon, f"followed up to the horizon t = {horizon:g}"
+            break
         pairs = np.flatnonzero(meet <= t_e + 1e-11 * max(1.0, t_e))
         clusters = []
         for j in pairs:
@@ -793,6 +811,8 @@ def _build_pattern(scene: Scene, max_events: int, floor: float) -> WavePattern:
                 x_e = float(np.mean([fronts[q].x(t_e) for q in range(i, j + 1)]))
                 what = " and ".join(fronts[q].kind for q in range(i, j + 1))
                 sol, new_f, new_r = _resolve(scene, L, R, x_e, t_e, ids, floor)
+                if impact_pressure == 0.0:         # the first impact comes after a gap closes
+                    impact_pressure = abs(sol.p_star)
                 fronts[i:j + 1] = new_f
                 regions[i:j + 2] = new_r
                 events.append({"t": t_e, "x": x_e, "what": f"{what} meet: {_describe(sol)}"})
@@ -976,12 +996,27 @@ def _reference_cells(scene: Scene, counts: list[int]):
     return {k: np.concatenate(v) for k, v in cols.items()}
 
 
+def _steady_time_step(scene: Scene, counts: list[int], cfl: float) -> float:
+    """A time step that the whole chained solution allows: cfl m_k/(rho c) of every plateau
+    (a shock's mass flux c sqrt(rho_a rho_b) and a fan's lie below those of the plateaus
+    beside them), with a 5% margin; 0 (the kernel decides) if the chain fails."""
+    try:
+        pattern = wave_pattern(scene)
+    except (CavitationError, ExactSolutionError):
+        return 0.0
+    cell_mass = [scene.materials[layer.material].rho0 * (layer.x[1] - layer.x[0]) / n
+                 for layer, n in zip(scene.layers, counts)]
+    rate = max(reg.rho / math.sqrt(scene.materials[reg.material].Ca) / cell_mass[reg.layer]
+               for epoch in pattern.epochs for reg in epoch.regions if reg.kind == "plateau")
+    return 0.95 * cfl / rate
+
+
 def _run_reference(scene: Scene, times: np.ndarray, counts: list[int], cfl: float, floor: float):
     c = _reference_cells(scene, counts)
     start = _time.perf_counter()
     (rho, uu, p, xl, xr, fopen, status, steps, where, t_fail) = _godunov(
         c["mass"], c["rho0"], c["Ca"], c["rho0"].copy(), c["u"], c["xa"], c["xb"], c["open"],
-        np.asarray(times, float), cfl, floor)
+        np.asarray(times, float), cfl, floor, _steady_time_step(scene, counts, cfl))
     wall = _time.perf_counter() - start
     n = c["mass"].size
     if status != _OK:
@@ -1008,8 +1043,17 @@ def _scales(scene: Scene, pattern: WavePattern | None = None) -> tuple[float, fl
     return u_scale, p_scale
 
 
+def default_reference_cells(scene: Scene, t_max: float) -> int:
+    """Cells of the default reference: DEFAULT_REFERENCE_CELLS, or fewer (not below 2 000)
+    so that N^2 c_max t_max stays within the budget (the cost of an explicit run grows with
+    N^2 and with the largest sound speed)."""
+    c_max = max(1.0 / math.sqrt(m.Ca) for m in scene.materials.values())
+    n = math.sqrt(_REFERENCE_BUDGET / (c_max * max(t_max, 1e-12)))
+    return int(min(DEFAULT_REFERENCE_CELLS, max(2000, n)))
+
+
 def reference_profiles(scene: Scene | str, times: Sequence[float], *,
-                       n_cells: int = DEFAULT_REFERENCE_CELLS, cfl: float = 0.9,
+                       n_cells: int | None = None, cfl: float = 0.9,
                        convergence: bool = True,
                        min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION
                        ) -> list[ReferenceProfile]:
@@ -1018,14 +1062,16 @@ def reference_profiles(scene: Scene | str, times: Sequence[float], *,
     With `convergence`, a second run with half the cells per layer gives the
     self-convergence estimate of each profile (`ReferenceProfile.self_convergence`).
     Cost: about N^2 c_max t / cfl face solutions (N cells); 16 000 cells of zisis2013 to
-    t = 0.35 take a few seconds.
+    t = 0.35 take a few seconds. n_cells None: `default_reference_cells`.
     """
     scene = _as_scene(scene)
     times = np.array(sorted(float(t) for t in times))
     if times.size == 0 or times[0] < 0:
         raise ValueError(f"times {times}: give one or more times >= 0")
+    if n_cells is None:
+        n_cells = default_reference_cells(scene, float(times[-1]))
     n_cells = 2 * max(2, int(n_cells) // 2)
-    key = (scene.to_yaml(), tuple(times), n_cells, cfl, convergence, min_density_fraction)
+    key = (_physics_key(scene), tuple(times), n_cells, cfl, convergence, min_density_fraction)
     if key in _REFERENCE_CACHE:
         return _REFERENCE_CACHE[key]
     counts = _layer_counts(scene, n_cells // 2)
@@ -1055,7 +1101,7 @@ def _self_convergence(fine: ReferenceProfile, coarse: ReferenceProfile, u_scale:
             "n_coarse": int(coarse.n_cells), "n_fine": int(fine.n_cells)}
 
 
-def reference_profile(scene: Scene | str, t: float, *, n_cells: int = DEFAULT_REFERENCE_CELLS,
+def reference_profile(scene: Scene | str, t: float, *, n_cells: int | None = None,
                       cfl: float = 0.9) -> ReferenceProfile:
     """The Godunov reference at time t with its self-convergence estimate (see
     `reference_profiles`)."""
@@ -1072,57 +1118,62 @@ def level_crossings(x: np.ndarray, y: np.ndarray, level: float) -> np.ndarray:
 
 def _reference_plateaus(ref: ReferenceProfile, u_scale: float, p_scale: float,
                         tol: float = 2e-4, min_width: float = 5e-3):
-    """Constant regions of a reference profile, split at layer edges, and the shocks and
-    contacts between them."""
+    """Constant regions of a reference profile and the shocks and contacts between them.
+
+    A plateau is a run of cells of one layer, at least `min_width` (and 8 cells) long,
+    over which rho varies by less than tol relative and u, p by less than tol times their
+    scales; its value is the median over the run. Two plateaus of one layer with a
+    pressure jump across at most 30 cells are taken as a shock, placed where rho crosses
+    the mean of the two plateau densities.
+    """
     scene = ref.scene
     plateaus, shocks, contacts = [], [], []
     n_layers = len(scene.layers)
     first = [int(np.flatnonzero(ref.layer == k)[0]) for k in range(n_layers)]
     last = [int(np.flatnonzero(ref.layer == k)[-1]) for k in range(n_layers)]
-    for k in range(n_layers):
-        cells = slice(first[k], last[k] + 1)
+
+    def bound(cell, k, left):
+        if cell != (first[k] if left else last[k]):
+            return "wave"
+        return "free surface" if ref.face_open[cell if left else cell + 1] else "contact"
+
+    for k, layer in enumerate(scene.layers):
+        i0 = first[k]
+        cells = slice(i0, last[k] + 1)
         rho, u, p = ref.rho[cells], ref.u[cells], ref.p[cells]
-        width = ref.x_right[cells] - ref.x_left[cells]
-        min_cells = max(8, int(min_width / max(float(np.median(width)), 1e-300)))
+        width = float(np.median(ref.x_right[cells] - ref.x_left[cells]))
+        min_cells = max(8, int(min_width / max(width, 1e-300)))
         starts, ends = _plateau_runs(rho, u, p, tol, tol * u_scale, tol * p_scale, min_cells)
-        layer_plats = []
+        found = []
         for s, e in zip(starts, ends):
-            def edge(i, left):
-                g = first[k] + i
-                if (left and g == first[k]) or (not left and g == last[k]):
-                    face = g if left else g + 1
-                    return "free surface" if ref.face_open[face] else "contact"
-                return "wave"
-            layer = scene.layers[k]
-            rv, uv, pv = float(np.median(rho[s:e])), float(np.median(u[s:e])), float(np.median(p[s:e]))
-            layer_plats.append(Plateau(-1, 0, layer.material, k, float(ref.x_left[first[k] + s]),
-                                       float(ref.x_right[first[k] + e - 1]), rv, uv, pv,
-                                       edge(s, True), edge(e - 1, False), "plateau",
-                                       bool(abs(pv) > tol * p_scale
-                                            or abs(uv - layer.u) > tol * u_scale)))
-        for a, b in zip(layer_plats[:-1], layer_plats[1:]):
+            rv, uv, pv = (float(np.median(v[s:e])) for v in (rho, u, p))
+            found.append(Plateau(0, 0, layer.material, k, float(ref.x_left[i0 + s]),
+                                 float(ref.x_right[i0 + e - 1]), rv, uv, pv,
+                                 bound(i0 + s, k, True), bound(i0 + e - 1, k, False), "plateau",
+                                 bool(abs(pv) > tol * p_scale
+                                      or abs(uv - layer.u) > tol * u_scale)))
+        for a, b in zip(found[:-1], found[1:]):
             sel = (ref.x > a.x_right) & (ref.x < b.x_left) & (ref.layer == k)
-            ncell = int(sel.sum())
-            if abs(b.p - a.p) > 10 * tol * p_scale and ncell <= 30:
+            if abs(b.p - a.p) > 10 * tol * p_scale and sel.sum() <= 30:
                 xs = np.concatenate(([a.x_right], ref.x[sel], [b.x_left]))
                 rs = np.concatenate(([a.rho], ref.rho[sel], [b.rho]))
                 x_mid = level_crossings(xs, rs, 0.5 * (a.rho + b.rho))
-                x_mid = float(x_mid[0]) if x_mid.size else 0.5 * (a.x_right + b.x_left)
                 family = "right" if a.p > b.p else "left"
                 up, down = (a, b) if family == "left" else (b, a)
-                shocks.append({"x": x_mid, "family": family, "speed": np.nan, "layer": k,
-                               "material": a.material, "rho_left": a.rho, "rho_right": b.rho,
+                shocks.append({"x": float(x_mid[0]) if x_mid.size else 0.5 * (a.x_right + b.x_left),
+                               "family": family, "speed": np.nan, "layer": k,
+                               "material": layer.material, "rho_left": a.rho, "rho_right": b.rho,
                                "p_left": a.p, "p_right": b.p,
                                "upstream_rho": up.rho, "downstream_rho": down.rho})
-        plateaus.extend(layer_plats)
+        plateaus.extend(found)
         if k + 1 < n_layers and not ref.face_open[last[k] + 1]:
             i, j = last[k], first[k + 1]
             contacts.append({"x": float(ref.x_right[i]), "left_layer": k, "right_layer": k + 1,
-                             "left_material": scene.layers[k].material,
+                             "left_material": layer.material,
                              "right_material": scene.layers[k + 1].material,
                              "p": 0.5 * (ref.p[i] + ref.p[j]), "u": 0.5 * (ref.u[i] + ref.u[j]),
                              "rho_left": ref.rho[i], "rho_right": ref.rho[j]})
-    plateaus = [Plateau(**{**pl.__dict__, "region": n, "index": n}) for n, pl in enumerate(plateaus)]
+    plateaus = [replace(pl, region=n, index=n) for n, pl in enumerate(plateaus)]
     return plateaus, shocks, contacts
 
 
@@ -1170,7 +1221,7 @@ class ExactSolution:
 
 
 def exact_solutions(scene: Scene | str, times: Sequence[float], *,
-                    n_cells: int = DEFAULT_REFERENCE_CELLS) -> list[ExactSolution]:
+                    n_cells: int | None = None) -> list[ExactSolution]:
     """`exact_solution` at several times, with one reference run for all times that need it."""
     scene = _as_scene(scene)
     pattern = wave_pattern(scene)
@@ -1196,13 +1247,13 @@ def exact_solutions(scene: Scene | str, times: Sequence[float], *,
 
 
 def exact_solution(scene: Scene | str, t: float, *,
-                   n_cells: int = DEFAULT_REFERENCE_CELLS) -> ExactSolution:
+                   n_cells: int | None = None) -> ExactSolution:
     """The exact solution at time t: chained when t <= valid_until, else the reference."""
     return exact_solutions(scene, [t], n_cells=n_cells)[0]
 
 
 def exact_dataset(scene: Scene | str, t, x=None, layer=None, *, n_points: int = 2201,
-                  n_cells: int = DEFAULT_REFERENCE_CELLS):
+                  n_cells: int | None = None):
     """The exact solution as an xarray Dataset with dims (time, particle).
 
     t: one time or several. x: sample positions, 1D (the same at every time) or
@@ -1219,14 +1270,12 @@ def exact_dataset(scene: Scene | str, t, x=None, layer=None, *, n_points: int = 
     rows = {k: [] for k in ("x", "rho", "u", "p", "material")}
     for j, sol in enumerate(sols):
         if x is None:
-            lo = min(pl.x_left for pl in sol.plateaus) if sol.plateaus else 0.0
-            hi = max(pl.x_right for pl in sol.plateaus) if sol.plateaus else 1.0
             if sol.reference is not None:
                 lo, hi = sol.reference.x_left[0], sol.reference.x_right[-1]
             else:
                 xf = [f["x"] for f in wave_pattern(scene).fronts(sol.t)]
                 lo, hi = xf[0], xf[-1]
-            xs = np.linspace(lo, hi, n_points, endpoint=False) + 0.5 * (hi - lo) / n_points
+            xs = lo + (hi - lo) * (np.arange(n_points) + 0.5) / n_points
         else:
             xa = np.asarray(x, dtype=float)
             xs = xa[j] if xa.ndim == 2 else xa
@@ -1265,7 +1314,7 @@ def exact_dataset(scene: Scene | str, t, x=None, layer=None, *, n_points: int = 
     return ds
 
 
-def plateau_table(scene: Scene | str, t: float, *, n_cells: int = DEFAULT_REFERENCE_CELLS,
+def plateau_table(scene: Scene | str, t: float, *, n_cells: int | None = None,
                   include_fans: bool = True) -> str:
     """A text table of the plateaus at time t (region, material, x-range, rho, u, p, waves)."""
     scene = _as_scene(scene)
@@ -1286,6 +1335,11 @@ def plateau_table(scene: Scene | str, t: float, *, n_cells: int = DEFAULT_REFERE
             + (f", speed {s['speed']:.5f})" if np.isfinite(s["speed"]) else ")")
             for s in sol.shocks))
     return "\n".join(lines)
+
+
+def _physics_key(scene: Scene) -> str:
+    """What the exact solution depends on: materials and layers (not numerics or name)."""
+    return repr((scene.model_dump(include={"materials", "layers"}), scene.n_per_length))
 
 
 def _as_scene(scene: Scene | str) -> Scene:

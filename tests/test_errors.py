@@ -1,0 +1,247 @@
+"""Error measures on synthetic runs with known perturbations.
+
+A synthetic run is the exact solution sampled at Lagrangian particle positions: particle
+j of layer k carries the mass m = rho0_k / n_l and sits at the centre of its mass element
+of the exact density field (minus the half spacing that eq. (18) puts between a particle
+and the centre of its element), so an unperturbed synthetic run has zero error. Known
+perturbations then must give known measures.
+"""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphshock.errors import error_table, particle_layers, write_error_table
+from sphshock.exact import exact_solution, wave_pattern
+from sphshock.scene import load_scene
+
+ETA = 1.2
+
+
+def synthetic_run(name, times, overrides=None, perturb=None, shock_ramp=None):
+    """A run Dataset (layout of sphshock.io) holding the exact solution at particles.
+
+    perturb(t, X, layer, fields): may change fields (dict of rho, u, p arrays) in place;
+    X are the mass-element centres. shock_ramp = (width, shift): replace every shock by a
+    linear ramp of that width centred at the exact position + shift.
+    """
+    scene = load_scene(name, overrides or {})
+    dx = 1.0 / scene.n_per_length
+    names = scene.material_names
+    sizes = [i1 - i0 for i0, i1 in scene.layer_index_ranges()]
+    layer = np.repeat(np.arange(len(sizes)), sizes)
+    material = np.array([names.index(scene.layers[k].material) for k in layer], dtype=np.int32)
+    rho0 = np.array([scene.materials[scene.layers[k].material].rho0 for k in layer])
+    mass = rho0 * dx
+    out = {k: [] for k in ("x", "u", "rho", "p", "h")}
+    for t in times:
+        sol = exact_solution(scene, t)
+        regions = wave_pattern(scene).plateaus(t, include_fans=True)
+        X = np.empty(layer.size)
+        for k in range(len(sizes)):
+            mine = [r for r in regions if r.layer == k]
+            a, b = mine[0].x_left, mine[-1].x_right
+            grid = np.linspace(a, b, 400001)
+            rho = sol.sample(grid, np.full(grid.size, k))["rho"]
+            cum = np.concatenate(([0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(grid))))
+            j = np.flatnonzero(layer == k)
+            X[j] = np.interp((np.arange(j.size) + 0.5) * mass[j], cum, grid)
+        f = sol.sample(X, layer)
+        fields = {v: f[v].copy() for v in ("rho", "u", "p")}
+        if shock_ramp is not None:
+            width, shift = shock_ramp
+            for s in sol.shocks:
+                near = (layer == s["layer"]) & (np.abs(X - s["x"]) < 2 * width)
+                frac = np.clip((X[near] - (s["x"] + shift)) / width + 0.5, 0.0, 1.0)
+                fields["rho"][near] = s["rho_left"] + (s["rho_right"] - s["rho_left"]) * frac
+        if perturb is not None:
+            perturb(t, X, layer, fields)
+        out["x"].append(X - 0.5 * dx)
+        for v in ("rho", "u", "p"):
+            out[v].append(fields[v])
+        out["h"].append(ETA * mass / fields["rho"])
+    data = {v: (("time", "particle"), np.array(out[v]), {"long_name": v, "units": "1"})
+            for v in out}
+    data["mass"] = ("particle", mass, {"long_name": "particle mass", "units": "1"})
+    data["material"] = ("particle", material, {"long_name": "material index", "units": "1"})
+    return xr.Dataset(data, coords={"time": ("time", np.array(times, float))},
+                      attrs={"scene": scene.to_yaml(), "material_names": ",".join(names),
+                             "title": "synthetic run"})
+
+
+def rows(table, kind, **match):
+    sel = table["kind"].values == kind
+    for key, value in match.items():
+        col = table[key].values
+        sel &= np.isclose(col, value) if col.dtype.kind == "f" else (col == value)
+    return table.isel(row=np.flatnonzero(sel))
+
+
+@pytest.fixture(scope="module")
+def clean():
+    ds = synthetic_run("zisis2013", [0.1, 0.2])
+    return ds, error_table(ds)
+
+
+def test_exact_synthetic_run_has_zero_error(clean):
+    ds, table = clean
+    plats = rows(table, "plateau")
+    assert (plats["n_particles"].values > 0).sum() >= 8
+    for var in ("rho", "u", "p"):
+        err = plats[f"{var}_max_rel_error"].values
+        assert np.nanmax(err) < 1e-12, var
+    prof = rows(table, "profile")
+    assert np.all(prof["l1_rho"].values < 1e-12) and np.all(prof["l1_p"].values < 1e-12)
+    osc = rows(table, "interface")["oscillation"].values
+    assert np.nanmax(osc) < 1e-12
+    # the SPH interface (between the two layers' end particles) sits on the exact contact
+    # to the accuracy of the synthetic positions (the equal compression on both sides at
+    # gamma|alpha; rest elsewhere)
+    assert np.nanmax(np.abs(rows(table, "interface")["position_error_dx"].values)) < 1e-3
+    # each exact shock is a jump between two particles: the mid-value crossing lies within
+    # half a particle spacing of it
+    pos = rows(table, "shock")["position_error_dx"].values
+    assert pos.size == 4 and np.all(np.abs(pos) <= 0.5 + 1e-9)
+    assert set(table["solution"].values) == {"chained"}
+    head = rows(table, "plateau", time=0.1, headline=1)
+    assert sorted(head["material"].values) == ["alpha", "gamma"]
+
+
+def test_uniform_bias_in_one_plateau_gives_that_mean_error():
+    """+1% density and -2% pressure in the shocked gamma plateau at t = 0.1."""
+    sol = exact_solution("zisis2013", 0.1)
+    target = [pl for pl in sol.plateaus if pl.material == "gamma" and pl.disturbed][0]
+
+    def perturb(t, X, layer, f):
+        m = (layer == target.layer) & (X >= target.x_left) & (X < target.x_right)
+        f["rho"][m] *= 1.01
+        f["p"][m] *= 0.98
+
+    table = error_table(synthetic_run("zisis2013", [0.1], perturb=perturb))
+    row = rows(table, "plateau", x_left=target.x_left)
+    assert row["rho_mean_rel_error"].item() == pytest.approx(0.01, rel=1e-9)
+    assert row["rho_max_rel_error"].item() == pytest.approx(0.01, rel=1e-9)
+    assert row["rho_mean_bias"].item() == pytest.approx(0.01, rel=1e-9)
+    assert row["p_mean_rel_error"].item() == pytest.approx(0.02, rel=1e-9)
+    assert row["p_mean_bias"].item() == pytest.approx(-0.02, rel=1e-9)
+    assert row["u_max_rel_error"].item() < 1e-12
+    others = rows(table, "plateau")
+    others = others.isel(row=np.flatnonzero(~np.isclose(others["x_left"].values, target.x_left)))
+    assert np.nanmax(others["rho_max_rel_error"].values) < 1e-12
+
+
+def test_margin_excludes_particles_near_the_plateau_ends():
+    """A spike on the last particle of a plateau counts only without the margin."""
+    sol = exact_solution("zisis2013", 0.1)
+    target = [pl for pl in sol.plateaus if pl.material == "alpha" and pl.disturbed][0]
+
+    def perturb(t, X, layer, f):
+        j = np.flatnonzero((layer == target.layer) & (X < target.x_right))[-1]
+        f["rho"][j] *= 1.1
+
+    ds = synthetic_run("zisis2013", [0.1], perturb=perturb)
+    with_margin = rows(error_table(ds, margin_h=4), "plateau", x_left=target.x_left)
+    no_margin = rows(error_table(ds, margin_h=0), "plateau", x_left=target.x_left)
+    assert with_margin["rho_max_rel_error"].item() < 1e-12
+    assert no_margin["rho_max_rel_error"].item() == pytest.approx(0.1, rel=1e-9)
+    assert no_margin["n_particles"].item() > with_margin["n_particles"].item()
+
+
+def test_interface_spike_gives_that_oscillation():
+    sol = exact_solution("zisis2013", 0.1)
+    c1, c2 = sol.contacts[0], sol.contacts[1]          # gamma|alpha (shocked), alpha|beta (rest)
+
+    def perturb(t, X, layer, f):
+        f["p"][np.argmin(np.abs(X - c1["x"]))] += 0.05
+        f["p"][np.argmin(np.abs(X - c2["x"]))] -= 0.01
+
+    table = error_table(synthetic_run("zisis2013", [0.1], perturb=perturb))
+    first = rows(table, "interface", x_left=c1["x"])
+    assert first["oscillation"].item() == pytest.approx(0.05 / c1["p"], rel=1e-9)
+    assert first["scale_p"].item() == pytest.approx(0.6403882032022075, rel=1e-12)
+    # at rest the contact pressure is 0: relative to the impact pressure instead
+    second = rows(table, "interface", x_left=c2["x"])
+    assert second["oscillation"].item() == pytest.approx(0.01 / sol.p_scale, rel=1e-9)
+
+
+@pytest.mark.parametrize("shift_dx", [0.0, 1.7, -3.25])
+def test_shifted_shock_gives_that_position_error(shift_dx):
+    """Shocks replaced by ramps 8 spacings wide, centred shift_dx spacings off."""
+    dx = 1 / 400
+    table = error_table(synthetic_run("zisis2013", [0.1, 0.2], shock_ramp=(8 * dx, shift_dx * dx)))
+    shocks = rows(table, "shock")
+    assert shocks.sizes["row"] == 4
+    assert np.allclose(shocks["position_error_dx"].values, shift_dx, atol=1e-6)
+    assert np.allclose(shocks["position_error"].values, shift_dx * dx, atol=1e-8)
+
+
+def test_profile_l1_of_uniform_offsets():
+    def perturb(t, X, layer, f):
+        f["rho"] *= 1.004
+        f["u"] += 0.003
+        f["p"] += 0.002 * 0.6403882032022075
+
+    table = error_table(synthetic_run("zisis2013", [0.1, 0.2], perturb=perturb))
+    prof = rows(table, "profile")
+    assert np.allclose(prof["l1_rho"].values, 0.004, rtol=1e-9)
+    assert np.allclose(prof["l1_u"].values, 0.003, rtol=1e-9)      # u_scale = |u_impact| = 1
+    assert np.allclose(prof["l1_p"].values, 0.002, rtol=1e-9)      # p_scale = p* = 0.6404
+    # in the layers at rest u_exact = 0: the velocity error is relative to u_impact
+    rest = rows(table, "plateau", material="beta", time=0.1)
+    assert rest["scale_u"].item() == 1.0
+    assert rest["u_mean_rel_error"].item() == pytest.approx(0.003, rel=1e-9)
+
+
+def test_after_valid_until_the_reference_is_used():
+    ds = synthetic_run("zisis2013", [0.1], perturb=None)
+    ds = ds.assign_coords(time=[0.35])                 # pretend the state is at t = 0.35
+    table = error_table(ds, n_cells=4000)
+    assert set(table["solution"].values) == {"reference"}
+    assert 0 < table["exact_uncertainty_l1_rho"].values[0] < 1e-3
+    assert rows(table, "plateau").sizes["row"] > 3
+
+
+def test_particle_layers_and_bad_inputs(clean):
+    ds, _ = clean
+    scene = load_scene("zisis2013")
+    layer = particle_layers(ds, scene)
+    assert np.bincount(layer).tolist() == [200, 80, 80, 80]
+    bad = ds.copy()
+    bad["material"] = ("particle", np.roll(ds["material"].values, 1))
+    with pytest.raises(ValueError, match="material"):
+        error_table(bad)
+    with pytest.raises(ValueError, match="not an output time"):
+        error_table(ds, times=[0.15])
+
+
+def test_write_error_table_nc_and_csv(clean, tmp_path):
+    _, table = clean
+    nc = write_error_table(table, tmp_path / "out" / "errors.nc")
+    with xr.open_dataset(nc, engine="netcdf4") as back:
+        back.load()
+    assert back.sizes["row"] == table.sizes["row"]
+    assert list(back["kind"].values) == list(table["kind"].values)
+    assert back["rho_max_rel_error"].attrs["units"] == "1"
+    assert back.attrs["margin_h"] == 4.0
+    csv = write_error_table(table, tmp_path / "errors.csv")
+    text = csv.read_text().splitlines()
+    assert text[0].startswith("time,kind,plateau,label") and len(text) == table.sizes["row"] + 1
+    assert not list(tmp_path.glob("**/*.tmp"))
+    with pytest.raises(ValueError, match=".nc or .csv"):
+        write_error_table(table, tmp_path / "errors.txt")
+
+
+def test_profile_figure_draws(clean, tmp_path):
+    pytest.importorskip("matplotlib")
+    from sphshock.figures import profile_figure, sph_interpolation, wave_diagram
+    ds, _ = clean
+    path = profile_figure(ds, [0.1, 0.2], tmp_path / "profiles.png")
+    assert path.exists() and path.stat().st_size > 10_000
+    assert wave_diagram("zisis2013", tmp_path / "waves.png").exists()
+    # the interpolation reproduces a uniform state away from the ends (the Gaussian summed
+    # on a lattice with h = 1.2 dx errs by about 2 exp(-(pi eta)^2) = 1.3e-6)
+    x = np.arange(400) / 400.0
+    h = np.full(x.size, ETA / 400)
+    m = np.full(x.size, 1 / 400)
+    out = sph_interpolation(np.array([0.5]), x, h, m, np.ones(x.size), {"u": np.full(x.size, 2.0)})
+    assert out["rho"][0] == pytest.approx(1.0, rel=2e-6) and out["u"][0] == pytest.approx(2.0)
