@@ -139,10 +139,24 @@ def cmd_errors(args) -> int:
     with xr.open_dataset(args.run, engine="netcdf4") as ds:
         ds.load()
     table = errors.error_table(ds, margin_h=args.margin_h)
-    print(table.to_dataframe().to_string())
+    print(f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
+          f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h")
+    print(_compact_error_table(table))
     if args.out:
         errors.write_error_table(table, args.out)
     return 0
+
+
+def _compact_error_table(table) -> str:
+    """The columns a reader scans first, one line per plateau, interface, shock, profile."""
+    frame = table.to_dataframe()
+    columns = {"time": "t", "label": "what", "solution": "exact", "n_particles": "n",
+               "rho_mean_rel_error": "rho mean", "rho_max_rel_error": "rho max",
+               "p_mean_rel_error": "p mean", "u_mean_rel_error": "u mean",
+               "oscillation": "oscill.", "position_error_dx": "pos err/dx",
+               "l1_rho": "L1 rho", "l1_p": "L1 p"}
+    frame = frame[[c for c in columns if c in frame]].rename(columns=columns)
+    return frame.to_string(index=False, na_rep="", float_format=lambda v: f"{v:.3g}")
 
 
 COMMANDS = {"run": cmd_run, "scenes": cmd_scenes, "plan": cmd_plan, "exact": cmd_exact,
