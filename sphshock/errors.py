@@ -41,8 +41,6 @@ the columns exact_uncertainty_*.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +48,7 @@ import xarray as xr
 import yaml
 
 from .exact import ExactSolution, exact_solutions, level_crossings
+from .io import atomic_output
 from .scene import Scene, scene_from_dict
 
 ZERO_FRACTION = 1e-6
@@ -290,17 +289,10 @@ def write_error_table(table: xr.Dataset, out_path: str | Path) -> Path:
     suffix = path.suffix.lower()
     if suffix not in (".nc", ".csv"):
         raise ValueError(f"{path}: the error table is written as .nc or .csv")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         if suffix == ".nc":
             encoding = {name: {"_FillValue": None} for name in table.coords}
             table.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         else:
             table.to_dataframe().to_csv(tmp, index=False)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path

@@ -5,8 +5,6 @@ Imported only where figures are drawn (it selects the non-interactive Agg backen
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -18,6 +16,7 @@ import xarray as xr  # noqa: E402
 
 from .errors import run_scene  # noqa: E402
 from .exact import exact_solutions, wave_pattern  # noqa: E402
+from .io import atomic_output  # noqa: E402
 
 SQRT_PI = np.sqrt(np.pi)
 _LABELS = {"rho": "density", "p": "pressure", "u": "velocity"}
@@ -139,15 +138,9 @@ def _exact_grid(scene, sol, grid: np.ndarray) -> np.ndarray:
 
 def _save(fig, path, dpi) -> Path:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        with atomic_output(path, suffix=path.suffix) as tmp:
+            fig.savefig(tmp, dpi=dpi)
     finally:
         plt.close(fig)
     return path

@@ -9,6 +9,7 @@ effects and why, the code version, and the run's cost and status.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
@@ -137,14 +138,28 @@ def run_attributes(result: RunResult) -> dict:
     }
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write compressed netCDF4 to a temporary file beside `path`, then rename.
+@contextlib.contextmanager
+def atomic_output(path: str | Path, suffix: str = ".tmp"):
+    """Yield a temporary path beside `path`; rename it onto `path` only on success.
 
     A reader (or a rerun of the workflow) never sees a half-written file: the
-    target either does not exist or is complete.
+    target either does not exist or is complete. `suffix` lets writers that
+    choose a format by extension (matplotlib) see the right one.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write `ds` as compressed netCDF4, atomically (see `atomic_output`)."""
     encoding = {}
     for name, var in ds.variables.items():
         if name in ds.coords:
@@ -153,12 +168,6 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
             encoding[name] = {"zlib": True, "complevel": 4}
             if var.dtype.kind == "f":
                 encoding[name]["_FillValue"] = None
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return Path(path)

@@ -13,7 +13,6 @@ pair loops.
 
 import math
 
-import numpy as np
 from numba import njit
 
 ON = (1,)
