@@ -1,4 +1,4 @@
-"""The command line: `sphshock run | scenes | plan | exact | errors`.
+"""The command line: `sphshock run | check | scenes | plan | exact | errors`.
 
 Every command validates its input first and reports a bad scene or setting in
 one line naming the field, with exit status 2, before any work starts.
@@ -36,6 +36,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--accept-unstable", action="store_true",
                    help="exit 0 when the run becomes unstable (the file records the failure); "
                         f"otherwise such a run exits with status {EXIT_UNSTABLE}")
+
+    p = sub.add_parser("check", help="run scenes and judge them against the exact solution: "
+                                     "error tables and profile figures")
+    p.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field of every scene (repeatable)")
+    p.add_argument("--out-dir", type=Path, default=Path("results/check"),
+                   help="where the runs, tables (.csv) and figures (.png) go")
 
     sub.add_parser("scenes", help="list the built-in scenes")
 
@@ -159,7 +167,29 @@ def _compact_error_table(table) -> str:
     return frame.to_string(index=False, na_rep="", float_format=lambda v: f"{v:.3g}")
 
 
-COMMANDS = {"run": cmd_run, "scenes": cmd_scenes, "plan": cmd_plan, "exact": cmd_exact,
+def cmd_check(args) -> int:
+    scenes = [load_scene(name, args.overrides) for name in args.scenes]   # validate all first
+    from . import errors
+    from .figures import profile_figure
+    from .io import run_dataset, write_netcdf
+    from .solver import output_schedule, run
+
+    for scene in scenes:
+        result = run(scene)
+        ds = run_dataset(result)
+        stem = args.out_dir / scene.name
+        write_netcdf(ds, stem.with_suffix(".nc"))
+        table = errors.error_table(ds)
+        errors.write_error_table(table, stem.with_suffix(".csv"))
+        times = [t for t in output_schedule(scene) if t > 0 and t in result.times]
+        profile_figure(ds, times, stem.with_suffix(".png"))
+        print(f"\n{scene.name} (n_per_length = {scene.n_per_length}, {ds.attrs['status']}): "
+              f"{stem}.nc, .csv, .png")
+        print(_compact_error_table(table.where(table.time > 0, drop=True)))
+    return 0
+
+
+COMMANDS = {"check": cmd_check, "run": cmd_run, "scenes": cmd_scenes, "plan": cmd_plan, "exact": cmd_exact,
             "errors": cmd_errors}
 
 if __name__ == "__main__":

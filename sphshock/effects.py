@@ -9,7 +9,6 @@ that is off costs nothing.
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 
 from . import kernels
@@ -90,17 +89,19 @@ def _auto_variable_h(scene: Scene):
 
 
 def predicted_compression(scene: Scene) -> float:
-    """Largest rho/rho0 - 1 of the impacts between approaching layers (acoustic estimate).
+    """Largest rho/rho0 - 1 of the first impacts between approaching layers.
 
-    Two approaching layers of impedances Z = rho0 c meet at the velocity of the
-    impedance-weighted mean; each is compressed by its velocity change over c.
+    From the exact two-material Riemann problem of each pair of approaching
+    layers (u_k > u_l), both at rest density: the pre-analysis of the impact.
     """
+    from .exact import MaterialState, riemann
+
     largest = 0.0
     for k, l in _approaching_layers(scene):
         a = scene.materials[scene.layers[k].material]
         b = scene.materials[scene.layers[l].material]
-        ca, cb = 1 / math.sqrt(a.Ca), 1 / math.sqrt(b.Ca)
-        za, zb = a.rho0 * ca, b.rho0 * cb
-        du = scene.layers[k].u - scene.layers[l].u
-        largest = max(largest, zb * du / (za + zb) / ca, za * du / (za + zb) / cb)
+        solution = riemann(MaterialState(a.rho0, a.Ca, a.rho0, scene.layers[k].u),
+                           MaterialState(b.rho0, b.Ca, b.rho0, scene.layers[l].u))
+        largest = max(largest, solution.rho_star_left / a.rho0 - 1,
+                      solution.rho_star_right / b.rho0 - 1)
     return largest
