@@ -4,10 +4,11 @@
 #
 # How a case becomes a scene (sphshock/study.py):
 #   layers of material alpha are the outer material (rho0 = 1, Ca = 1), layers of beta
-#   the inner one; beta gets Ca = Ca_ratio and rho0 = density_ratio (times alpha's);
-#   density_ratio: matched_impedance means rho0 = sqrt(Ca_ratio), so that the acoustic
-#   impedance rho0*c = rho0/sqrt(Ca) of beta equals alpha's (the paper's benchmark:
-#   Ca ratio 0.25, density ratio 0.5); a list of numbers makes density_ratio an axis.
+#   the inner one. A case's Ca_ratio and impedance_ratio Z (beta's rho0*c = rho0/sqrt(Ca)
+#   over alpha's; Z decides how strongly an interface reflects) give beta
+#   Ca = Ca_ratio and rho0 = density_ratio = Z*sqrt(Ca_ratio). The default Z = 1 keeps the
+#   impedance equal, as in the paper's benchmark (Ca ratio 0.25, density ratio 0.5).
+#   A grid may give density_ratio values instead of impedance_ratio (Z = density/sqrt(Ca)).
 #   The time step follows the resolution: numerics.dt = null, numerics.cfl = time_step.cfl.
 
 t_end: 0.35
@@ -28,30 +29,34 @@ layouts:
     stack: {layers: 6, x: [0.5, 1.1], materials: [alpha, beta]}
 
 grids:
-  # alpha_rho x Ca ratio x layout at one resolution: where is alpha_rho best, where unstable?
+  # alpha_rho x Ca ratio x layout at one resolution (impedance ratio 1):
+  # where is alpha_rho best, where does the scheme become unstable?
   - name: dissipation
     layout: [sandwich, bilayer, gap, stack]
     Ca_ratio: [0.0001, 0.01, 0.25, 4.0, 100.0]
-    density_ratio: matched_impedance
     alpha_rho: [0.0, 0.1, 0.2, 0.4, 0.8]
     n_per_length: [200]
-  # strongly reflecting interfaces: the density ratio as an axis at the paper's Ca ratio
+  # strongly reflecting interfaces: the impedance ratio as an axis at the paper's Ca ratio
+  # (density ratios 0.0005, 0.005, 0.05, 0.5, 5: down to 1:2000)
   - name: reflection
     layout: [sandwich]
     Ca_ratio: [0.25]
-    density_ratio: [0.001, 0.01, 0.1, 0.5, 2.0]
+    impedance_ratio: [0.001, 0.01, 0.1, 1.0, 10.0]
     alpha_rho: [0.0, 0.4]
     n_per_length: [200]
   # accuracy and cost against resolution for the paper's case
   - name: resolution
     layout: [sandwich]
     Ca_ratio: [0.25]
-    density_ratio: matched_impedance
     alpha_rho: [0.0, 0.4]
     n_per_length: [100, 200, 400, 800, 1600]
 
 summary:
   margin_h: 4         # plateau interiors exclude this many smoothing lengths at each end
+  # Godunov reference (where the chained exact solution stops) with 4000 cells for the paper's
+  # case instead of 16000: 16x cheaper; its self-convergence error (exact_uncertainty_* in the
+  # summary, ~5e-4 in rho) stays far below the SPH errors at these resolutions. null: 16000.
+  reference_cells: 4000
 
 figures:
   n_per_length: 200   # resolution of the error-vs-alpha_rho and stability figures
@@ -62,6 +67,6 @@ paper_profiles:
   layout: sandwich
   n_per_length: 400
   Ca_ratio: 0.25
-  density_ratio: 0.5
+  impedance_ratio: 1.0
   alpha_rho: [0.0, 0.4]
   times: [0.1, 0.2, 0.35]

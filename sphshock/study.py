@@ -8,26 +8,27 @@ A config (``config/config.yaml``, checked against
   layers alternating between two materials). Layers of material ``alpha`` are the
   *outer* material, layers of ``beta`` the *inner* one.
 - ``grids``: one or more products of the axes ``layout``, ``n_per_length``,
-  ``Ca_ratio``, ``density_ratio`` and ``alpha_rho``. The study is the union of the
+  ``Ca_ratio``, ``impedance_ratio`` and ``alpha_rho``. The study is the union of the
   grids; a case that two grids share is run once.
 
 How a case becomes a scene (the rule the workflow documents):
 
+- the inner material's acoustic impedance rho0 c = rho0 / sqrt(Ca) relative to the
+  outer one's is the axis ``impedance_ratio`` Z (it decides how strongly an alpha|beta
+  interface reflects); the density ratio follows: ``density_ratio = Z sqrt(Ca_ratio)``
+  (12 significant digits). The default Z = 1 keeps the impedance equal, as in the
+  paper's benchmark (Ca ratio 0.25, density ratio 0.5). A grid may list
+  ``density_ratio`` values instead; each becomes Z = density_ratio / sqrt(Ca_ratio);
 - ``materials.beta.Ca = Ca_ratio * materials.alpha.Ca`` and
   ``materials.beta.rho0 = density_ratio * materials.alpha.rho0`` (alpha is
   rho0 = 1, Ca = 1 in every built-in scene, so the ratios are beta's values);
-- ``density_ratio: matched_impedance`` (the default) sets
-  ``density_ratio = sqrt(Ca_ratio)`` (6 significant digits): the acoustic impedance
-  rho0 c = rho0 / sqrt(Ca) of beta equals alpha's, as in the paper's benchmark
-  (Ca ratio 0.25, density ratio 0.5); a list of numbers makes it an axis instead,
-  which brings in the strongly reflecting interfaces;
 - ``numerics.alpha_rho`` and ``n_per_length`` from the axes; ``numerics.dt = null`` and
   ``numerics.cfl`` from ``time_step.cfl``, so the time step follows the resolution
   (cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013);
 - ``t_end`` and ``output_times`` of the config, then the layout's and the config's
   ``overrides`` (dotted scene keys).
 
-Each case has one path, ``layout~L/n_per_length~N/Ca_ratio~C/density_ratio~D/alpha_rho~A``
+Each case has one path, ``layout~L/n_per_length~N/Ca_ratio~C/impedance_ratio~Z/alpha_rho~A``
 (values written as Python prints them), under ``results/runs/`` (``.nc``), ``logs/runs/``
 and ``results/benchmarks/runs/``. This module never imports Snakemake; the
 workflow calls it.
@@ -48,9 +49,8 @@ from pathlib import Path
 
 from .scene import Scene, SceneError, builtin_names, load_scene, scene_from_dict
 
-AXES = ("layout", "n_per_length", "Ca_ratio", "density_ratio", "alpha_rho")
-FLOAT_AXES = ("Ca_ratio", "density_ratio", "alpha_rho")
-MATCHED_IMPEDANCE = "matched_impedance"
+AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
+FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
 OUTER, INNER = "alpha", "beta"
 
 RUN_DIR = "results/runs"
@@ -114,9 +114,18 @@ def yaml_value(value) -> str:
     raise StudyError(f"{value!r}: cannot be written as a scene override")
 
 
-def matched_density(Ca_ratio: float) -> float:
-    """The density ratio that keeps the impedance rho0/sqrt(Ca) equal: sqrt(Ca_ratio)."""
-    return float(f"{math.sqrt(Ca_ratio):.6g}")
+def _round12(value: float) -> float:
+    return float(f"{value:.12g}")
+
+
+def density_ratio(Ca_ratio: float, impedance_ratio: float) -> float:
+    """The density ratio of an impedance ratio: Z sqrt(Ca_ratio), as Z = rho0 c, c = Ca^-1/2."""
+    return _round12(impedance_ratio * math.sqrt(Ca_ratio))
+
+
+def impedance_ratio(Ca_ratio: float, density_ratio: float) -> float:
+    """The impedance ratio of a density ratio: density_ratio / sqrt(Ca_ratio)."""
+    return _round12(density_ratio / math.sqrt(Ca_ratio))
 
 
 @dataclass(frozen=True)
@@ -125,7 +134,7 @@ class Case:
     layout: str
     n_per_length: int
     Ca_ratio: float
-    density_ratio: float
+    impedance_ratio: float
     alpha_rho: float
 
     @property
@@ -146,9 +155,9 @@ class Case:
         return f"{BENCHMARK_DIR}/{self.stem}.tsv"
 
     @property
-    def impedance_ratio(self) -> float:
-        """rho0 c of beta over that of alpha (c = Ca^-1/2)."""
-        return self.density_ratio / math.sqrt(self.Ca_ratio)
+    def density_ratio(self) -> float:
+        """rho0 of beta over that of alpha: impedance_ratio sqrt(Ca_ratio)."""
+        return density_ratio(self.Ca_ratio, self.impedance_ratio)
 
     def params(self) -> dict:
         return asdict(self)
@@ -201,6 +210,9 @@ class Study:
         for name in sorted({n for n in names if names.count(n) > 1}):
             problems.append(f"grids: the name {name!r} is used twice; give each grid its own name")
         for k, grid in enumerate(self.config["grids"]):
+            if "density_ratio" in grid and "impedance_ratio" in grid:
+                problems.append(f"grids[{k}] ({grid['name']}): give impedance_ratio or "
+                                "density_ratio, not both")
             for layout in grid["layout"]:
                 if layout not in self.layouts:
                     problems.append(f"grids[{k}] ({grid['name']}).layout: unknown layout "
@@ -218,14 +230,16 @@ class Study:
     def _expand(self) -> tuple[list[Case], dict]:
         cases, grids_of = [], {}
         for grid in self.config["grids"]:
-            densities = grid.get("density_ratio", MATCHED_IMPEDANCE)
             for layout, n, ca, alpha in itertools.product(
                     grid["layout"], grid["n_per_length"], grid["Ca_ratio"], grid["alpha_rho"]):
                 ca = float(ca)
-                for d in ([matched_density(ca)] if densities == MATCHED_IMPEDANCE
-                          else [float(v) for v in densities]):
+                if "density_ratio" in grid:
+                    zs = [impedance_ratio(ca, float(d)) for d in grid["density_ratio"]]
+                else:
+                    zs = [float(z) for z in grid.get("impedance_ratio", [1.0])]
+                for z in zs:
                     case = Case(layout=layout, n_per_length=int(n), Ca_ratio=ca,
-                                density_ratio=d, alpha_rho=float(alpha))
+                                impedance_ratio=z, alpha_rho=float(alpha))
                     if case not in grids_of:
                         cases.append(case)
                         grids_of[case] = []
@@ -376,10 +390,13 @@ class Study:
         return int(1000 + 2 * 8 * 8 * particles * outputs / 1e6)
 
     # --- the case table ---------------------------------------------------------------------
-    def case_records(self) -> list[dict]:
+    def case_records(self, layout: str | None = None) -> list[dict]:
+        """One record per case (of one layout, if given): axes, paths, overrides."""
         records = []
         for case in self.cases:
-            records.append({**case.params(), "impedance_ratio": round(case.impedance_ratio, 12),
+            if layout is not None and case.layout != layout:
+                continue
+            records.append({**case.params(), "density_ratio": case.density_ratio,
                             "grids": ";".join(self.grids_of[case]),
                             "scene": self.scene_source(case.layout),
                             "run": case.run_path, "benchmark": case.benchmark_path,
@@ -387,14 +404,27 @@ class Study:
                             "overrides": json.dumps(self.overrides(case))})
         return records
 
-    def write_case_table(self, path: str | Path) -> Path:
-        """The cases as a tab-separated table (one row per case), written atomically."""
+    def case_digest(self, layout: str | None = None) -> str:
+        """A short fingerprint of the case records (a Snakemake param: the table is rewritten
+        when, and only when, its cases change)."""
+        import hashlib
+        text = json.dumps(self.case_records(layout), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def write_case_table(self, path: str | Path, log: str | Path | None = None,
+                         layout: str | None = None) -> Path:
+        """The cases (of one layout, if given) as a tab-separated table, one row per case,
+        written atomically; `log` gets a line saying how many."""
         import pandas as pd
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.name}.tmp")
-        pd.DataFrame(self.case_records()).to_csv(tmp, sep="\t", index=False)
+        records = self.case_records(layout)
+        pd.DataFrame(records).to_csv(tmp, sep="\t", index=False)
         tmp.replace(path)
+        if log:
+            Path(log).parent.mkdir(parents=True, exist_ok=True)
+            Path(log).write_text(f"{len(records)} cases -> {path}\n")
         return path
 
     # --- selections used by the figures ----------------------------------------------------
@@ -446,10 +476,37 @@ def warm_numba_cache(out: str | Path | None = None) -> dict:
         timings[name] = warm_up(flags)
     report = {"total_seconds": time.perf_counter() - start, "variants": timings}
     if out:
+        # the flag file holds no timings: re-making it gives the same bytes (Snakemake
+        # compares checksums, so a re-made flag does not make the runs stale)
+        import numba
         out = Path(out)
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_name(f".{out.name}.tmp")
-        tmp.write_text(json.dumps(report, indent=1) + "\n")
+        tmp.write_text(json.dumps({"numba": numba.__version__, "variants": sorted(timings)},
+                                  indent=1) + "\n")
+        tmp.replace(out)
+    return report
+
+
+def warm_exact_cache(out: str | Path | None = None) -> dict:
+    """Compile (or load) the Numba kernels of `sphshock.exact` once, before the summaries.
+
+    The per-layout summaries run in parallel and each needs the Riemann solver and the
+    Godunov reference; compiled here first, they only read Numba's cache (which writes
+    its files through unique temporary names, so a race would only waste time).
+    """
+    import time
+    from . import exact
+    start = time.perf_counter()
+    exact.exact_solutions("zisis2013", [0.1, 0.35], n_cells=200)
+    report = {"total_seconds": time.perf_counter() - start}
+    if out:
+        import numba
+        out = Path(out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_name(f".{out.name}.tmp")
+        tmp.write_text(json.dumps({"numba": numba.__version__, "warmed": "sphshock.exact"},
+                                  indent=1) + "\n")
         tmp.replace(out)
     return report
 
@@ -469,11 +526,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("config", type=Path)
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
     p = sub.add_parser("warm", help="compile the Numba kernels for every effects combination")
-    p.add_argument("--out", type=Path, help="write the timings (JSON)")
+    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
+    p = sub.add_parser("warm-exact", help="compile the Numba kernels of sphshock.exact")
+    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
     args = parser.parse_args(argv)
-    if args.command == "warm":
-        report = warm_numba_cache(args.out)
-        print(json.dumps(report, indent=1))
+    if args.command in ("warm", "warm-exact"):
+        warm = warm_numba_cache if args.command == "warm" else warm_exact_cache
+        print(json.dumps(warm(args.out), indent=1))
         return 0
     try:
         study = Study(_load_config(args.config), workdir=Path.cwd())

@@ -14,7 +14,7 @@ case: the axes and the paths of its run, benchmark and log; see
   interface oscillations, shock positions, L1 errors, keyed by output time and
   plateau), whatever numeric variables it has.
 
-The result has dimensions ``layout, n_per_length, Ca_ratio, density_ratio, alpha_rho``
+The result has dimensions ``layout, n_per_length, Ca_ratio, impedance_ratio, alpha_rho``
 (NaN where a combination was not run: the grids need not fill the product) and the
 error table's own (``time, plateau``). It is written as netCDF (netCDF4 engine,
 temporary file then rename) and as a tidy CSV with one row per case, time and plateau.
@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import json
 import math
 import os
 import sys
@@ -56,8 +55,10 @@ CASE_VARIABLES = {
     "dt": ("time step", "1"),
     "max_momentum_change": ("largest relative momentum change |J(t) - J(0)|/|J(0)| of the run",
                             "1"),
-    "max_energy_change": ("largest relative change (E(t) - E(0))/|E(0)| of the mechanical energy "
-                          "(positive: energy rose)", "1"),
+    "max_energy_rise": ("largest relative rise max(E(t) - E(0))/|E(0)| of the mechanical energy "
+                        "(0 when it never rose: dissipation only takes energy away)", "1"),
+    "energy_change": ("relative change (E - E(0))/|E(0)| of the mechanical energy at the last "
+                      "sample (negative: dissipated)", "1"),
     "job_wall_seconds": ("wall time of the whole job, start-up included (Snakemake benchmark)",
                          "s"),
     "job_cpu_seconds": ("CPU time of the whole job (Snakemake benchmark)", "s"),
@@ -75,9 +76,11 @@ COORDINATES = {
     "layout": ("layer layout (see the workflow config's layouts)", ""),
     "n_per_length": ("particles per unit length, eq. (18)", "1"),
     "Ca_ratio": ("Cauchy number of the inner material beta over the outer alpha", "1"),
-    "density_ratio": ("reference density of the inner material beta over the outer alpha", "1"),
+    "impedance_ratio": ("acoustic impedance rho0 c = rho0/sqrt(Ca) of the inner material beta "
+                        "over the outer alpha's", "1"),
     "alpha_rho": ("strength alpha_rho of the dissipative mass flux, eq. (23)", "1"),
-    "impedance_ratio": ("acoustic impedance rho0 c of beta over alpha's", "1"),
+    "density_ratio": ("reference density rho0 of beta over alpha's: impedance_ratio "
+                      "sqrt(Ca_ratio)", "1"),
     "time": ("output time", "1"),
     "plateau": ("plateau of the exact solution (see sphshock.errors)", ""),
 }
@@ -100,13 +103,17 @@ def run_record(ds: xr.Dataset) -> dict:
               if v is not None and v.size]
     out["max_momentum_change"] = max(values) if values else np.nan
     energy, energy_history = ds.get("energy"), ds.get("energy_history")
+    out["max_energy_rise"] = out["energy_change"] = np.nan
     if energy is not None and energy.size:
         e0 = float(energy.values[0])
-        samples = np.concatenate([energy.values, energy_history.values
-                                  if energy_history is not None else []])
-        out["max_energy_change"] = float(np.nanmax(samples - e0) / (abs(e0) if e0 else 1.0))
-    else:
-        out["max_energy_change"] = np.nan
+        scale = abs(e0) if e0 else 1.0
+        later = np.concatenate([energy.values[1:], energy_history.values
+                                if energy_history is not None else []])
+        if later.size:
+            out["max_energy_rise"] = max(0.0, float(np.nanmax(later - e0)) / scale)
+            last = (energy_history.values[-1] if energy_history is not None and energy_history.size
+                    else energy.values[-1])
+            out["energy_change"] = float(last - e0) / scale
     return out
 
 
@@ -127,30 +134,55 @@ def benchmark_record(path: str | Path) -> dict:
     return out
 
 
-def table_frame(table: xr.Dataset) -> tuple[pd.DataFrame, list[str], dict]:
+def table_frame(table: xr.Dataset) -> tuple[pd.DataFrame, list[str], list[str], list[str], dict]:
     """An error table as a frame keyed by its own keys (``time``, ``plateau`` when present).
 
     Accepts a table with dimensions (time, plateau), or a tidy table with one row
-    dimension and ``time``/``plateau`` as variables; keeps its numeric variables.
-    Returns the frame (keys as columns), the key names, and each variable's attrs.
+    dimension and ``time``/``plateau`` as variables. Returns the frame (keys as
+    columns), the key names, the numeric and the string columns, and each
+    variable's attrs. Booleans become 0/1.
     """
     attrs = {name: dict(var.attrs) for name, var in table.variables.items()}
     frame = table.to_dataframe().reset_index()
     keys = [k for k in ("time", "plateau") if k in frame.columns]
     if not keys:
         keys = [d for d in table.dims if d in frame.columns]
-    row_dims = [d for d in table.dims if d not in keys and d in frame.columns]
-    values = [c for c in frame.columns
-              if c not in keys and c not in row_dims and c not in AXES
-              and pd.api.types.is_numeric_dtype(frame[c]) and not pd.api.types.is_bool_dtype(frame[c])]
-    bools = [c for c in frame.columns if c not in keys and pd.api.types.is_bool_dtype(frame[c])]
-    frame = frame[keys + values + bools].copy()
-    for c in bools:
-        frame[c] = frame[c].astype(float)
+    skip = set(keys) | {d for d in table.dims if d not in keys} | set(AXES)
+    numeric, strings = [], []
+    for c in frame.columns:
+        if c in skip:
+            continue
+        if pd.api.types.is_bool_dtype(frame[c]):
+            frame[c] = frame[c].astype(float)
+            numeric.append(c)
+        elif pd.api.types.is_numeric_dtype(frame[c]):
+            numeric.append(c)
+        elif frame[c].map(lambda v: isinstance(v, str) or v is None).all():
+            strings.append(c)
+    frame = frame[keys + numeric + strings].copy()
     if frame.duplicated(keys).any():
         raise ValueError(f"the error table has several rows per ({', '.join(keys)}); "
                          "summary cannot key it")
-    return frame, keys, attrs
+    return frame, keys, numeric, strings, attrs
+
+
+# The reference case of `reference_cells`: the paper's benchmark (c_max = 2) to t = 0.35.
+REFERENCE_C_T = 2.0 * 0.35
+MIN_REFERENCE_CELLS = 1000
+
+
+def reference_cells_for(ds: xr.Dataset, cells: int) -> int:
+    """Cells of the Godunov reference for a run, given `cells` for the paper's case.
+
+    The reference's cost grows like N^2 c_max t_max; like
+    `sphshock.exact.default_reference_cells`, N is scaled to keep that cost, and capped
+    at `cells` (at least MIN_REFERENCE_CELLS)."""
+    from .errors import run_scene
+    scene = run_scene(ds)
+    c_max = max(1.0 / math.sqrt(m.Ca) for m in scene.materials.values())
+    t_max = float(ds["time"].max()) if ds.sizes.get("time", 0) else scene.t_end
+    n = math.sqrt(cells ** 2 * REFERENCE_C_T / (c_max * max(t_max, 1e-12)))
+    return int(min(cells, max(MIN_REFERENCE_CELLS, n)))
 
 
 def _load_error_function():
@@ -163,29 +195,48 @@ def _load_error_function():
 
 # --- the study --------------------------------------------------------------------------
 
-def read_case_table(path: str | Path) -> pd.DataFrame:
+def read_case_table(path: str | Path, layout: str | None = None) -> pd.DataFrame:
+    """The workflow's case table, optionally only the cases of one layout."""
     cases = pd.read_csv(path, sep="\t", dtype={"layout": str})
     missing = [c for c in (*AXES, "run") if c not in cases.columns]
     if missing:
         raise ValueError(f"{path}: not a case table (missing columns {', '.join(missing)})")
+    if layout is not None:
+        cases = cases[cases["layout"] == layout]
+        if cases.empty:
+            raise ValueError(f"{path}: no case of layout {layout!r}")
     return cases
 
 
+def _typed_axes(frame: pd.DataFrame) -> pd.DataFrame:
+    for axis in FLOAT_AXES:
+        frame[axis] = frame[axis].astype(float)
+    frame["n_per_length"] = frame["n_per_length"].astype(np.int64)
+    frame["layout"] = frame["layout"].astype(str).astype(object)
+    return frame
+
+
 def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
+                  reference_cells: int | None = None,
                   log=None) -> tuple[xr.Dataset, pd.DataFrame]:
     """Gather the runs of a case table; return the summary Dataset and the tidy table.
 
     `error_table` is the function computing a run's error table (default:
     `sphshock.errors.error_table` when that module exists; without it, the summary
-    holds cost and stability only). A run whose table fails is kept with its reason
-    in `errors_status`.
+    holds cost and stability only); it is called as ``error_table(ds, margin_h=...)``
+    (plus ``n_cells`` from `reference_cells_for` when `reference_cells` is given). A run whose table fails is
+    kept, with the reason in `errors_status`. Cases are visited sorted by their axes, so
+    that runs of the same physics (which share an exact solution, cached by
+    `sphshock.exact`) follow each other.
     """
     log = log or (lambda line: print(line, file=sys.stderr))
     compute = error_table if error_table is not None else _load_error_function()
     if compute is None:
         log("summary: sphshock.errors is not available; the summary has cost and stability only")
-    case_rows, table_parts, table_attrs, table_keys = [], [], {}, None
-    for row in cases.to_dict("records"):
+    options = {"margin_h": margin_h}
+    case_rows, parts, table_attrs = [], [], {}
+    table_keys = numeric = strings = None
+    for row in cases.sort_values(list(AXES)).to_dict("records"):
         keys = {axis: row[axis] for axis in AXES}
         record = dict(keys)
         with xr.open_dataset(row["run"], engine="netcdf4") as ds:
@@ -195,47 +246,73 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
         record["errors_status"] = "not computed (sphshock.errors missing)"
         if compute is not None:
             try:
-                frame, tkeys, tattrs = table_frame(compute(ds, margin_h=margin_h))
+                if reference_cells:
+                    options["n_cells"] = reference_cells_for(ds, int(reference_cells))
+                frame, tkeys, tnum, tstr, tattrs = table_frame(compute(ds, **options))
             except Exception as err:                       # one bad run must not stop the summary
                 record["errors_status"] = f"{type(err).__name__}: {err}".replace("\n", " ")
                 log(f"summary: no error table for {row['run']}: {record['errors_status']}")
                 log(traceback.format_exc())
             else:
-                if table_keys is not None and tkeys != table_keys:
+                if table_keys is None:
+                    table_keys, numeric, strings = tkeys, list(tnum), list(tstr)
+                elif tkeys != table_keys:
                     raise ValueError(f"{row['run']}: error table keyed by {tkeys}, others by "
                                      f"{table_keys}")
-                table_keys = tkeys
+                numeric += [c for c in tnum if c not in numeric]
+                strings += [c for c in tstr if c not in strings]
                 for name, a in tattrs.items():
                     table_attrs.setdefault(name, a)
-                for axis, value in keys.items():
-                    frame[axis] = value
-                table_parts.append(frame)
+                parts.append(frame.assign(**keys))
                 record["errors_status"] = "ok"
         case_rows.append(record)
 
-    case_frame = pd.DataFrame(case_rows)
-    for axis in FLOAT_AXES:
-        case_frame[axis] = case_frame[axis].astype(float)
-    case_frame["n_per_length"] = case_frame["n_per_length"].astype(np.int64)
-    impedance = case_frame["density_ratio"] / np.sqrt(case_frame["Ca_ratio"])
-
-    ds = _to_dataset(case_frame.drop(columns=[]), list(AXES), STRING_VARIABLES)
-    ds = ds.assign_coords(impedance_ratio=ds["density_ratio"] / np.sqrt(ds["Ca_ratio"]))
-    tidy = case_frame.assign(impedance_ratio=impedance)
-    if table_parts:
-        tables = pd.concat(table_parts, ignore_index=True)
-        for axis in FLOAT_AXES:
-            tables[axis] = tables[axis].astype(float)
-        tables["n_per_length"] = tables["n_per_length"].astype(np.int64)
-        error_ds = _to_dataset(tables, list(AXES) + table_keys, ())
-        ds = xr.merge([ds, error_ds], join="outer", compat="no_conflicts")
+    case_frame = _typed_axes(pd.DataFrame(case_rows))
+    ds = _to_dataset(case_frame, list(AXES), STRING_VARIABLES)
+    tidy = case_frame.assign(density_ratio=case_frame["impedance_ratio"]
+                             * np.sqrt(case_frame["Ca_ratio"]))
+    if parts:
+        tables = _typed_axes(pd.concat(parts, ignore_index=True))
+        # a table column named like a per-case variable is kept as table_<name>
+        renames = {c: f"table_{c}" for c in numeric + strings
+                   if c in CASE_VARIABLES or c in COORDINATES}
+        tables = tables.rename(columns=renames)
+        table_attrs.update({new: table_attrs.get(old, {}) for old, new in renames.items()})
+        numeric = [renames.get(c, c) for c in numeric]
+        strings = [renames.get(c, c) for c in strings]
+        index = list(AXES) + table_keys
+        # the table's descriptions of the exact solution (states, bounds, labels) follow from
+        # the physics alone: they are stored without alpha_rho, taken from the run that
+        # reached the most output times
+        physics = [a for a in AXES if a != "alpha_rho"] + table_keys
+        per_physics = [c for c in numeric if is_descriptor(c)]
+        per_run = [c for c in numeric if c not in per_physics]
+        merged = [ds, _to_dataset(tables[index + per_run], index, ())]
+        if per_physics or strings:
+            reach = case_frame[list(AXES) + ["t_reached"]]
+            text = tables.merge(reach, on=list(AXES), how="left").sort_values(
+                "t_reached", ascending=False, kind="stable")[physics + per_physics + strings]
+            for c in strings:
+                text[c] = text[c].map(lambda v: v if isinstance(v, str) else "")
+            first = {c: (lambda col: next((v for v in col if v), "")) for c in strings}
+            first.update({c: "first" for c in per_physics})
+            text = text.groupby(physics, sort=True).agg(first).reset_index()
+            merged.append(_to_dataset(text, physics, strings))
+        ds = xr.merge(merged, join="outer", compat="no_conflicts", combine_attrs="drop")
         tidy = tidy.merge(tables, on=list(AXES), how="left")
-        order = list(AXES) + table_keys
-        tidy = tidy[order + [c for c in tidy.columns if c not in order]]
-    else:
-        table_keys = []
-    _set_attributes(ds, table_attrs, margin_h, compute is not None)
+        tidy = tidy[index + [c for c in tidy.columns if c not in index]]
+    ds = finish(ds, table_attrs, margin_h, compute is not None, reference_cells)
     return ds, tidy
+
+
+# Error-table columns that describe the exact solution, not the run: stored without
+# alpha_rho (so are the table's string columns).
+DESCRIPTOR_PREFIXES = ("exact_", "scale_")
+DESCRIPTOR_NAMES = ("layer", "x_left", "x_right", "headline")
+
+
+def is_descriptor(name: str) -> bool:
+    return name.startswith(DESCRIPTOR_PREFIXES) or name in DESCRIPTOR_NAMES
 
 
 def _to_dataset(frame: pd.DataFrame, index: list[str], strings) -> xr.Dataset:
@@ -245,48 +322,92 @@ def _to_dataset(frame: pd.DataFrame, index: list[str], strings) -> xr.Dataset:
         if name in frame.columns:
             frame[name] = frame[name].astype(object)
     ds = frame.set_index(index).sort_index().to_xarray()
-    for name in strings:
+    return _clean_strings(ds, strings)
+
+
+def _clean_strings(ds: xr.Dataset, strings=None) -> xr.Dataset:
+    """String variables as object arrays of str ('' where absent); string coords as str."""
+    names = strings if strings is not None else [n for n, v in ds.data_vars.items()
+                                                 if v.dtype.kind in "OUS"]
+    for name in names:
         if name in ds:
             values = np.array([v if isinstance(v, str) else "" for v in ds[name].values.ravel()],
                               dtype=object).reshape(ds[name].shape)
-            ds[name] = (ds[name].dims, values)
-    for name in index:
-        if ds[name].dtype.kind in "OUT":
+            ds[name] = (ds[name].dims, values, ds[name].attrs)
+    for name in ds.coords:
+        if ds[name].dtype.kind in "OUS":
             ds[name] = ds[name].astype(str).astype(object)
     return ds
 
 
-def _set_attributes(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool):
-    """units and long_name on every variable (attrs do not survive the arithmetic above)."""
+def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool,
+           reference_cells=None) -> xr.Dataset:
+    """Coordinates, then units and long_name on every variable and the dataset's attrs
+    (set last: attrs do not survive the arithmetic and merging before)."""
+    ds = ds.drop_vars("density_ratio", errors="ignore")
+    ds = ds.assign_coords(density_ratio=ds["impedance_ratio"] * np.sqrt(ds["Ca_ratio"]))
+    ds = ds.transpose(*[d for d in (*AXES, "time", "plateau") if d in ds.dims], ...)
     for name, (long_name, units) in {**COORDINATES, **CASE_VARIABLES}.items():
         if name in ds.variables:
             ds[name].attrs.update(long_name=long_name, units=units)
     for name, attrs in table_attrs.items():
         if name in ds.variables and name not in COORDINATES and name not in CASE_VARIABLES:
-            ds[name].attrs.update(attrs)
+            ds[name].attrs.update({k: v for k, v in attrs.items()
+                                   if isinstance(v, (str, int, float, np.number))})
+    if "plateau" in ds.coords and "plateau" in table_attrs:
+        ds["plateau"].attrs.update({k: v for k, v in table_attrs["plateau"].items()
+                                    if k in ("long_name", "units")})
     for name, var in ds.variables.items():
         var.attrs.setdefault("long_name", name.replace("_", " "))
         var.attrs.setdefault("units", "1")
-    if "plateau" in ds.coords:
-        for key in ("long_name", "units"):
-            if key in table_attrs.get("plateau", {}):
-                ds["plateau"].attrs[key] = table_attrs["plateau"][key]
-    completed = ds["completed"].values
+    completed = ds["completed"].values.astype(float)
     from .io import code_version
-    ds.attrs.update({
+    ds.attrs = {
         "title": "sphshock parameter study: plateau errors, cost and stability per case",
         "Conventions": "CF-1.10",
         "source": f"sphshock {code_version()} (sphshock.summary)",
         "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}"
                    " sphshock.summary",
-        "dimensions_note": "layout, n_per_length, Ca_ratio, density_ratio and alpha_rho are the "
-                           "grid axes; combinations that were not run are NaN",
+        "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio and alpha_rho are the "
+                           "grid axes; combinations that were not run are NaN (empty strings). "
+                           "time and plateau key the error table of sphshock.errors (plateau is "
+                           "the table's row key within a time; see kind and label)",
         "margin_h": float(margin_h),
+        "reference_cells": int(reference_cells or 0),
         "errors_available": int(have_errors),
-        "n_cases": int(np.isfinite(completed.astype(float)).sum()),
+        "n_cases": int(np.isfinite(completed).sum()),
         "n_completed": int(np.nansum(completed == 1)),
         "n_unstable": int(np.nansum(completed == 0)),
-    })
+    }
+    return ds
+
+
+def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
+    """Summaries of disjoint sets of cases (e.g. one per layout) as one summary."""
+    keep = {k: parts[0].attrs[k] for k in ("margin_h", "reference_cells") if k in parts[0].attrs}
+    have_errors = all(int(p.attrs.get("errors_available", 0)) for p in parts)
+    attrs = {}
+    for part in parts:
+        for name, var in part.variables.items():
+            attrs.setdefault(name, dict(var.attrs))
+    parts = [p.drop_vars("density_ratio", errors="ignore") for p in parts]
+    # a variable stored without alpha_rho in one part (constant there) but with it in
+    # another is broadcast to the larger set of dimensions
+    dims = {}
+    for part in parts:
+        for name, var in part.data_vars.items():
+            dims.setdefault(name, set()).update(var.dims)
+    for k, part in enumerate(parts):
+        for name, var in part.data_vars.items():
+            missing = [d for d in sorted(dims[name] - set(var.dims)) if d in part.dims]
+            if missing:
+                template = xr.DataArray(np.zeros([part.sizes[d] for d in missing]),
+                                        coords={d: part[d] for d in missing}, dims=missing)
+                parts[k][name] = var.broadcast_like(template)
+    ds = xr.merge(parts, join="outer", compat="no_conflicts", combine_attrs="drop")
+    ds = _clean_strings(ds)
+    return finish(ds, attrs, keep.get("margin_h", np.nan), have_errors,
+                  keep.get("reference_cells") or None)
 
 
 # --- writing ----------------------------------------------------------------------------
@@ -294,11 +415,19 @@ def _set_attributes(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_err
 def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
     """Write the summary as netCDF4 (temporary file, then rename)."""
     from .io import write_netcdf
-    encoding_safe = ds.copy()
-    for name in STRING_VARIABLES:
-        if name in encoding_safe:
-            encoding_safe[name].encoding = {}
-    return write_netcdf(encoding_safe, path)
+    ds = ds.copy()
+    for var in ds.variables.values():        # encodings read from merged parts do not apply
+        var.encoding = {}
+    path = write_netcdf(ds, path)
+    _readable(path)
+    return path
+
+
+def _readable(path: Path) -> None:
+    """Give a file written through mkstemp (mode 0600) the usual mode of new files."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
 
 
 def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
@@ -308,6 +437,7 @@ def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
     os.close(fd)
     try:
         table.to_csv(tmp, index=False)
+        _readable(Path(tmp))
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -318,17 +448,37 @@ def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
 # --- command line -----------------------------------------------------------------------
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("cases", type=Path,
-                        help="the workflow's case table (results/cases.tsv)")
+    """Arguments of ``summarize`` (for `python -m sphshock.summary` and `sphshock summarize`)."""
+    parser.add_argument("inputs", type=Path, nargs="+",
+                        help="the workflow's case table (results/cases.tsv), or with --merge "
+                             "summary files (.nc) of disjoint sets of cases")
     parser.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
     parser.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
+    parser.add_argument("--layout", help="only the cases of this layout")
     parser.add_argument("--margin-h", type=float, default=4.0,
                         help="plateau margin in smoothing lengths (default 4)")
+    parser.add_argument("--reference-cells", type=int, default=None,
+                        help="cells of the Godunov reference where the chained exact solution "
+                             "does not reach (default: sphshock.exact's)")
+    parser.add_argument("--merge", action="store_true",
+                        help="merge summaries (and their CSVs beside them) instead of building")
 
 
 def run_from_args(args) -> int:
-    cases = read_case_table(args.cases)
-    ds, tidy = build_summary(cases, margin_h=args.margin_h)
+    if args.merge:
+        parts = []
+        for path in args.inputs:
+            with xr.open_dataset(path, engine="netcdf4") as part:
+                parts.append(part.load())
+        ds = merge_summaries(parts)
+        tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in args.inputs
+                          if p.with_suffix(".csv").is_file()], ignore_index=True)
+    else:
+        if len(args.inputs) != 1:
+            raise SystemExit("give one case table (or --merge with summary files)")
+        cases = read_case_table(args.inputs[0], args.layout)
+        ds, tidy = build_summary(cases, margin_h=args.margin_h,
+                                 reference_cells=args.reference_cells)
     write_summary(ds, args.out)
     if args.csv:
         write_csv(tidy, args.csv)

@@ -5,7 +5,13 @@ from snakemake.utils import validate
 
 validate(config, "../schemas/config.schema.yaml")
 
+
+envvars:
+    "PATH",
+
+
 import importlib.util
+import os
 import shlex
 import sys
 
@@ -19,9 +25,9 @@ try:
 except StudyError as err:
     raise WorkflowError(f"config: {err}")
 
-# The package's command line, run by this interpreter (works without an activated venv).
-SPHSHOCK = f"{shlex.quote(sys.executable)} -m sphshock"
-PYTHON = shlex.quote(sys.executable)
+# Jobs run `sphshock` and `python` of the environment Snakemake runs in, also when that
+# environment is not activated: its bin directory goes first on the jobs' PATH.
+os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), os.environ.get("PATH", "")])
 
 # Results follow code changes: the simulation rule takes the package files a run uses
 # as input (Snakemake reruns on a changed script, not on a changed imported module).
@@ -37,6 +43,7 @@ RUN_BENCHMARK = path_pattern(BENCHMARK_DIR, ".tsv")
 CASES_TABLE = "results/cases.tsv"
 SUMMARY_NC = "results/summary.nc"
 SUMMARY_CSV = "results/summary.csv"
+SUMMARY_PARTS = "results/summary"
 FIGURES = "results/figures"
 
 
@@ -44,7 +51,7 @@ wildcard_constraints:
     layout="|".join(STUDY.layout_names),
     n_per_length=r"[0-9]+",
     Ca_ratio=NUMBER_PATTERN,
-    density_ratio=NUMBER_PATTERN,
+    impedance_ratio=NUMBER_PATTERN,
     alpha_rho=NUMBER_PATTERN,
 
 
@@ -62,12 +69,23 @@ def scene_inputs(wildcards):
     return [path] if path else []
 
 
-def all_runs():
-    return [case.run_path for case in STUDY.cases]
+def study_layouts():
+    """Layouts that have cases (in the order of the config)."""
+    used = {case.layout for case in STUDY.cases}
+    return [name for name in STUDY.layout_names if name in used]
 
 
-def all_benchmarks():
-    return [case.benchmark_path for case in STUDY.cases]
+def layout_runs(layout):
+    return [case.run_path for case in STUDY.select(layout=layout)]
+
+
+def layout_benchmarks(layout):
+    return [case.benchmark_path for case in STUDY.select(layout=layout)]
+
+
+def reference_cells_option():
+    cells = config["summary"].get("reference_cells")
+    return f"--reference-cells {int(cells)}" if cells else ""
 
 
 def figure_n_per_length():
@@ -86,16 +104,16 @@ def momentum_runs():
 
 
 def paper_case_path(alpha_rho):
-    spec = config["paper_profiles"]
+    spec = config.get("paper_profiles") or {}
     return STUDY.case_from_wildcards({
         "layout": spec["layout"], "n_per_length": str(spec["n_per_length"]),
         "Ca_ratio": repr(float(spec["Ca_ratio"])),
-        "density_ratio": repr(float(spec["density_ratio"])),
+        "impedance_ratio": repr(float(spec["impedance_ratio"])),
         "alpha_rho": repr(float(alpha_rho))}).run_path
 
 
 def profile_figures():
-    if "paper_profiles" not in config or not HAVE_PROFILE_FIGURES:
+    if not config.get("paper_profiles") or not HAVE_PROFILE_FIGURES:
         return []
     return [f"{FIGURES}/profiles/alpha_rho~{float(a)!r}.png"
             for a in config["paper_profiles"]["alpha_rho"]]
@@ -111,4 +129,4 @@ def summary_figures():
 
 
 def all_targets():
-    return [SUMMARY_NC, SUMMARY_CSV, *summary_figures(), *profile_figures()]
+    return [CASES_TABLE, SUMMARY_NC, SUMMARY_CSV, *summary_figures(), *profile_figures()]

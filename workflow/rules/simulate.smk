@@ -15,14 +15,16 @@ rule warm_numba_cache:
         mem_mb=2000,
         runtime=15,
     shell:
-        "{PYTHON} -m sphshock.study warm --out {output} > {log} 2>&1"
+        "python -m sphshock.study warm --out {output} > {log} 2>&1"
 
 
 rule simulate:
     """One case of the grid. An unstable run still writes its file (status=failed) and exits 0."""
     input:
-        # ancient: a re-made flag alone does not make the runs stale; the sources do
-        warm=ancient(rules.warm_numba_cache.output[0]),
+        # not ancient(): with it, Snakemake 9.27 drops the rest of the DAG when the flag must
+        # be re-made. The flag's content is deterministic, so re-making it (same checksum)
+        # does not make the runs stale; a change of the sources does.
+        warm=rules.warm_numba_cache.output[0],
         sources=RUN_SOURCES,
         scene=scene_inputs,
     output:
@@ -39,5 +41,5 @@ rule simulate:
         mem_mb=lambda wildcards: STUDY.memory_mb(case_of(wildcards)),
         runtime=lambda wildcards: STUDY.runtime_minutes(case_of(wildcards)),
     shell:
-        "NUMBA_NUM_THREADS={threads} {SPHSHOCK} run {params.scene} --out {output} "
+        "NUMBA_NUM_THREADS={threads} sphshock run {params.scene} --out {output} "
         "--accept-unstable {params.sets} > {log} 2>&1"

@@ -105,14 +105,16 @@ properties:
         Ca_ratio:
           description: Cauchy number of beta over alpha's
           $ref: "#/$defs/positive_numbers"
+        impedance_ratio:
+          description: >
+            acoustic impedance rho0*c = rho0/sqrt(Ca) of beta over alpha's (default [1.0]:
+            equal impedance, a weakly reflecting interface); density_ratio = Z sqrt(Ca_ratio)
+          $ref: "#/$defs/positive_numbers"
         density_ratio:
           description: >
-            reference density of beta over alpha's: a list (an axis), or matched_impedance
-            (sqrt(Ca_ratio): equal acoustic impedance rho0*c)
-          default: matched_impedance
-          anyOf:
-            - const: matched_impedance
-            - $ref: "#/$defs/positive_numbers"
+            instead of impedance_ratio: reference densities of beta over alpha's; each becomes
+            impedance_ratio = density_ratio / sqrt(Ca_ratio)
+          $ref: "#/$defs/positive_numbers"
         alpha_rho:
           description: strength of the dissipative mass flux, eq. (23)
           type: array
@@ -136,6 +138,14 @@ properties:
         type: number
         minimum: 0
         default: 4
+      reference_cells:
+        description: >
+          cells of the Godunov reference (used where the chained exact solution does not
+          reach) for the paper's case, scaled down for faster sound speeds; null: the default
+          of sphshock.exact (16000)
+        type: [integer, "null"]
+        minimum: 100
+        default: null
 
   figures:
     type: object
@@ -153,15 +163,16 @@ properties:
         default: [0.4]
 
   paper_profiles:
-    description: the paper's benchmark case whose profiles (Figs. 2-6) are drawn
-    type: object
+    description: the paper's benchmark case whose profiles (Figs. 2-6) are drawn; null for none
+    type: [object, "null"]
+    default: null
     additionalProperties: false
-    required: [layout, n_per_length, Ca_ratio, density_ratio, alpha_rho, times]
+    required: [layout, n_per_length, Ca_ratio, impedance_ratio, alpha_rho, times]
     properties:
       layout: {type: string}
       n_per_length: {type: integer, minimum: 1}
       Ca_ratio: {type: number, exclusiveMinimum: 0}
-      density_ratio: {type: number, exclusiveMinimum: 0}
+      impedance_ratio: {type: number, exclusiveMinimum: 0}
       alpha_rho:
         type: array
         minItems: 1

@@ -1,0 +1,540 @@
+"""Figures of a parameter study, drawn from the summary dataset and the runs (matplotlib, Agg).
+
+- `errors_vs_alpha_rho`: for one layout, the plateau errors against alpha_rho, one
+  panel per (Ca ratio, impedance ratio); the best alpha_rho is starred, unstable runs
+  are marked. This is where alpha_rho is best.
+- `errors_vs_resolution`: plateau errors against n_per_length (log-log) for the cases
+  run at several resolutions.
+- `cost_vs_resolution`: solver and job wall time, and particle-steps per second,
+  against n_per_length.
+- `stability_map`: which cases completed and which became unstable (and when).
+
+The inner material of a case is named by its Ca ratio and impedance ratio Z (rho0 c of
+beta over alpha's), with the density ratio Z sqrt(Ca ratio) that follows.
+- `momentum_drift`: the relative momentum change Delta M(t) of runs over time.
+- `paper_profiles`: the profiles of the paper's Figs. 2-6 via `sphshock.figures`.
+
+Everything is non-dimensional except times of computation (seconds). Run as
+``python -m sphshock.summary_figures KIND ...`` (see ``--help``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .study import AXES, parse_stem
+
+ND = "non-dimensional"
+UNSTABLE_COLOR = "#c0392b"
+
+
+def _pyplot():
+    if not os.environ.get("MPLCONFIGDIR"):
+        home = Path.home() / ".config" / "matplotlib"
+        try:
+            home.mkdir(parents=True, exist_ok=True)
+            writable = os.access(home, os.W_OK)
+        except OSError:
+            writable = False
+        if not writable:
+            os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="mpl-")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path) -> Path:
+    """Save to a temporary file beside `path`, then rename (no half-written PNG)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, path)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return path
+
+
+def _fmt(value) -> str:
+    return f"{float(value):g}"
+
+
+def _open(path) -> xr.Dataset:
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
+# --- which error measures ------------------------------------------------------------------
+
+def error_variables(ds: xr.Dataset) -> list[str]:
+    """The summary's error-table variables: those over the table's keys (time, plateau)."""
+    keys = {"time", "plateau"}
+    return [name for name, var in ds.data_vars.items()
+            if keys & set(var.dims) and var.dtype.kind == "f"]
+
+
+# The measures drawn by default (names of sphshock.errors' table), and the one that picks
+# the best alpha_rho: the L1 error of the whole density profile weighs the plateau bias of
+# the mass flux against the oscillations it removes.
+DEFAULT_MEASURES = ("rho_mean_rel_error", "p_mean_rel_error", "p_max_rel_error", "oscillation",
+                    "l1_rho")
+BEST_BY = "l1_rho"
+# Plateau measures are taken over the table's headline plateaus (disturbed plateaus beside
+# a material interface) with at least this many particles in their interior: a plateau of
+# one or two particles at a free surface says little about the scheme.
+MIN_PLATEAU_PARTICLES = 5
+PREFERRED = (
+    ("rho", "mean", "rel"), ("p", "mean", "rel"), ("p", "max", "rel"), ("oscillation",),
+    ("l1", "rho"),
+)
+
+
+def default_measures(ds: xr.Dataset, limit: int = 5) -> list[str]:
+    """DEFAULT_MEASURES that the summary has; otherwise error variables matched by the
+    words of PREFERRED, otherwise the first error variables."""
+    names = error_variables(ds)
+    chosen = [name for name in DEFAULT_MEASURES if name in names]
+    if chosen:
+        return chosen[:limit]
+    for words in PREFERRED:
+        for name in names:
+            parts = name.lower().replace("-", "_").split("_")
+            if name not in chosen and all(w in parts for w in words):
+                chosen.append(name)
+                break
+    return chosen[:limit] or names[:limit]
+
+
+# Legend labels of the usual measures (others use the variable's long_name).
+SHORT_LABELS = {
+    "rho_mean_rel_error": "density: mean relative error on the plateau",
+    "p_mean_rel_error": "pressure: mean relative error on the plateau",
+    "u_mean_rel_error": "velocity: mean relative error on the plateau",
+    "rho_max_rel_error": "density: largest relative error on the plateau",
+    "p_max_rel_error": "pressure: largest relative error on the plateau (catches oscillations)",
+    "oscillation": "interface oscillation: largest |p - p_exact| near an interface, relative",
+    "l1_rho": "L1 error of the whole density profile, relative",
+    "l1_p": "L1 error of the whole pressure profile",
+}
+
+
+def _label(ds, name) -> str:
+    return SHORT_LABELS.get(name) or ds[name].attrs.get("long_name", name.replace("_", " "))
+
+
+def _is_plateau_measure(name: str) -> bool:
+    return name.endswith(("_rel_error", "_bias"))
+
+
+def _sel(var: xr.DataArray, point: dict) -> xr.DataArray:
+    """`var` at the point, for the point's dimensions that `var` has."""
+    return var.sel({k: v for k, v in point.items() if k in var.dims})
+
+
+def worst_over_table(ds: xr.Dataset, name: str, point: dict | None = None) -> xr.DataArray:
+    """The largest value of an error variable over output times and table rows.
+
+    Plateau measures (``*_rel_error``) only count the headline plateaus (``headline``
+    = 1) with at least MIN_PLATEAU_PARTICLES particles measured, when the table says so.
+    """
+    point = point or {}
+    var = _sel(ds[name], point)
+    dims = [d for d in ("time", "plateau") if d in var.dims]
+    if not dims:
+        return var
+    if _is_plateau_measure(name):
+        if "headline" in ds:
+            var = var.where(_sel(ds["headline"], point) == 1)
+        if "table_n_particles" in ds:
+            var = var.where(_sel(ds["table_n_particles"], point) >= MIN_PLATEAU_PARTICLES)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return var.max(dim=dims, skipna=True)
+
+
+# --- errors against alpha_rho ----------------------------------------------------------------
+
+def _combinations(ds: xr.Dataset, selection: dict) -> list[tuple[float, float]]:
+    """(Ca ratio, impedance ratio) pairs that have runs in the selection."""
+    run = ds["completed"].sel(selection).transpose("Ca_ratio", "impedance_ratio", "alpha_rho")
+    found = np.isfinite(run.values.astype(float)).any(axis=2)
+    ca, z = np.meshgrid(run["Ca_ratio"].values, run["impedance_ratio"].values, indexing="ij")
+    return [(float(c), float(i)) for c, i, f in zip(ca.ravel(), z.ravel(), found.ravel()) if f]
+
+
+def _material_label(ca: float, z: float, short: bool = False) -> str:
+    """beta's Ca ratio, impedance ratio and the density ratio that follows."""
+    from .study import density_ratio
+    d = density_ratio(ca, z)
+    if short:
+        return f"Ca {_fmt(ca)}, Z {_fmt(z)} (rho0 {_fmt(d)})"
+    return f"Ca ratio {_fmt(ca)}, impedance ratio {_fmt(z)}\n(density ratio {_fmt(d)})"
+
+
+def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
+                        measures: list[str] | None = None) -> Path:
+    plt = _pyplot()
+    measures = measures or default_measures(ds)
+    if not measures:
+        raise ValueError("the summary has no error variables (was sphshock.errors available?)")
+    selection = {"layout": layout, "n_per_length": n_per_length}
+    combos = _combinations(ds, selection)
+    if not combos:
+        raise ValueError(f"no runs of layout {layout} at n_per_length {n_per_length}")
+    ncols = min(3, len(combos))
+    nrows = -(-len(combos) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.6 * nrows + 1.2),
+                             squeeze=False, sharex=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (ca, z) in enumerate(combos):
+        ax = axes.flat[k]
+        point = {**selection, "Ca_ratio": ca, "impedance_ratio": z}
+        completed = ds["completed"].sel(point)
+        alpha = completed["alpha_rho"].values
+        ran = np.isfinite(completed.values.astype(float))
+        best_by = BEST_BY if BEST_BY in measures else measures[0]
+        drawn = 0
+        for m, name in enumerate(measures):
+            values = worst_over_table(ds, name, point).values
+            ok = ran & np.isfinite(values) & (values > 0)
+            color = colors[m % len(colors)]
+            drawn += int(ok.sum())
+            ax.plot(alpha[ok], values[ok], "o-", color=color, ms=4, label=_label(ds, name))
+            stable = ok & (completed.values == 1)
+            if name == best_by and stable.any():
+                best = np.nanargmin(np.where(stable, values, np.nan))
+                ax.plot(alpha[best], values[best], "*", ms=16, color=color, mec="k", zorder=5,
+                        label=f"best alpha_rho: smallest {name} of the completed runs")
+        unstable = ran & (completed.values == 0)
+        for a in alpha[unstable]:
+            ax.axvspan(a - 0.015, a + 0.015, color=UNSTABLE_COLOR, alpha=0.25, lw=0)
+            ax.text(a, 0.02, "unstable", color=UNSTABLE_COLOR, rotation=90, fontsize=7,
+                    ha="center", va="bottom", transform=ax.get_xaxis_transform())
+        if not drawn:
+            ax.text(0.5, 0.5, "nothing to show: the runs stopped\nbefore the first output time",
+                    ha="center", va="center", transform=ax.transAxes, fontsize=8,
+                    color=UNSTABLE_COLOR)
+        ax.set_yscale("log")
+        ax.tick_params(labelbottom=True)
+        ax.set_xticks(alpha[ran])
+        ax.set_xticklabels([_fmt(a) for a in alpha[ran]], fontsize=8)
+        ax.set_title(_material_label(ca, z), fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        if k % ncols == 0:
+            ax.set_ylabel(f"relative error ({ND})")
+        if k >= len(combos) - ncols:
+            ax.set_xlabel(f"mass-flux strength alpha_rho ({ND})")
+    for ax in list(axes.flat)[len(combos):]:
+        ax.set_visible(False)
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    fig.suptitle(f"Layout {layout}, {n_per_length} particles per unit length: errors against "
+                 "alpha_rho\neach point: the worst over all output times (plateau errors: over "
+                 f"the plateaus beside material interfaces with >= {MIN_PLATEAU_PARTICLES} "
+                 "particles); red band: the run became unstable", fontsize=10)
+    legend_rows = -(-len(labels) // 2)
+    fig.set_figheight(fig.get_figheight() + 0.2 * legend_rows)
+    fig.tight_layout(rect=(0, 0.22 * legend_rows / fig.get_figheight(), 1, 1))
+    return _save(fig, path)
+
+
+# --- errors and cost against resolution --------------------------------------------------------
+
+def resolution_groups(ds: xr.Dataset, min_resolutions: int = 3) -> list[dict]:
+    """Points (layout, Ca ratio, impedance ratio, alpha_rho) run at several resolutions."""
+    ran = np.isfinite(ds["completed"].values.astype(float))
+    dims = list(ds["completed"].dims)
+    n_axis = dims.index("n_per_length")
+    counts = ran.sum(axis=n_axis)
+    other = [d for d in dims if d != "n_per_length"]
+    groups = []
+    for index in zip(*np.nonzero(counts >= min_resolutions)):
+        groups.append({d: ds[d].values[i].item() for d, i in zip(other, index)})
+    return groups
+
+
+def _group_label(group: dict) -> str:
+    return (f"{group['layout']}, Ca ratio {_fmt(group['Ca_ratio'])}, impedance ratio "
+            f"{_fmt(group['impedance_ratio'])}, alpha_rho {_fmt(group['alpha_rho'])}")
+
+
+def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
+    plt = _pyplot()
+    groups = resolution_groups(ds)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.4 + 0.3 * 2 * max(1, len(groups))))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, group in enumerate(groups):
+        point = ds.sel(group)
+        ran = np.isfinite(point["completed"].values.astype(float))
+        n = point["n_per_length"].values[ran]
+        color = colors[k % len(colors)]
+        left.loglog(n, point["wall_seconds"].values[ran], "o-", color=color,
+                    label=f"solver time loop: {_group_label(group)}")
+        left.loglog(n, point["job_wall_seconds"].values[ran], "s--", color=color, alpha=0.6,
+                    label=f"whole job (benchmark): {_group_label(group)}")
+        right.semilogx(n, point["particle_steps_per_second"].values[ran] / 1e6, "o-",
+                       color=color, label=_group_label(group))
+    if groups:
+        point = ds.sel(groups[0])
+        ran = np.isfinite(point["wall_seconds"].values)
+        n = point["n_per_length"].values[ran]
+        t = point["wall_seconds"].values[ran]
+        if n.size:
+            left.loglog(n, t[-1] * (n / n[-1]) ** 2, ":", color="grey",
+                        label="slope 2 (particles x steps ~ n^2)")
+    if not groups:
+        for ax in (left, right):
+            ax.text(0.5, 0.5, "no case was run at three or more resolutions", ha="center",
+                    transform=ax.transAxes)
+    left.set_xlabel("particles per unit length n_per_length")
+    left.set_ylabel("wall time (s)")
+    left.set_title("Cost of one case", fontsize=10)
+    left.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    left.grid(True, which="both", alpha=0.3)
+    right.set_xlabel("particles per unit length n_per_length")
+    right.set_ylabel("million particle-steps per second")
+    right.set_title("Solver throughput (time loop only)", fontsize=10)
+    right.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    right.grid(True, which="both", alpha=0.3)
+    right.set_ylim(bottom=0)
+    fig.suptitle("Cost against resolution (one core per job)", fontsize=11)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None) -> Path:
+    plt = _pyplot()
+    measures = measures or default_measures(ds)
+    groups = resolution_groups(ds)
+    if not groups or not measures:
+        raise ValueError("no cases at three or more resolutions, or no error variables")
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.2 * len(groups), 4.6), squeeze=False,
+                             sharey=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, group in zip(axes.flat, groups):
+        point = ds.sel(group)
+        ran = np.isfinite(point["completed"].values.astype(float))
+        n = point["n_per_length"].values
+        for m, name in enumerate(measures):
+            values = worst_over_table(ds, name, group).values
+            ok = ran & np.isfinite(values) & (values > 0)
+            ax.loglog(n[ok], values[ok], "o-", color=colors[m % len(colors)],
+                      label=_label(ds, name))
+        first = worst_over_table(ds, measures[0], group).values
+        ok = ran & np.isfinite(first) & (first > 0)
+        if ok.sum() >= 2:
+            n0, e0 = n[ok][0], first[ok][0]
+            ax.loglog(n[ok], e0 * (n[ok] / n0) ** -1.0, ":", color="grey", label="first order")
+        ax.set_title(_group_label(group).replace(", alpha_rho", "\nalpha_rho"), fontsize=9)
+        ax.set_xlabel("particles per unit length n_per_length")
+        ax.grid(True, which="both", alpha=0.3)
+    axes.flat[0].set_ylabel(f"relative error ({ND})")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    fig.suptitle("Errors against resolution: the worst over all output times (plateau errors: "
+                 f"over the plateaus beside material\ninterfaces with >= {MIN_PLATEAU_PARTICLES} "
+                 "particles); the dotted line falls like 1/n (first order)", fontsize=10)
+    rows = -(-len(labels) // 2)
+    fig.set_figheight(fig.get_figheight() + 0.25 * rows)
+    fig.tight_layout(rect=(0, 0.25 * rows / fig.get_figheight(), 1, 1))
+    return _save(fig, path)
+
+
+# --- stability ---------------------------------------------------------------------------------
+
+def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+    layouts = [str(v) for v in ds["layout"].values]
+    fig, axes = plt.subplots(1, len(layouts), figsize=(3.6 * len(layouts) + 1.5, 5.2),
+                             squeeze=False)
+    cmap = ListedColormap(["#ececec", UNSTABLE_COLOR, "#27ae60"])
+    for ax, layout in zip(axes.flat, layouts):
+        selection = {"layout": layout, "n_per_length": n_per_length}
+        combos = _combinations(ds, selection) if n_per_length in ds["n_per_length"] else []
+        alpha = ds["alpha_rho"].values
+        grid = np.zeros((len(combos), alpha.size))
+        for row, (ca, z) in enumerate(combos):
+            point = ds.sel({**selection, "Ca_ratio": ca, "impedance_ratio": z})
+            status = point["completed"].values.astype(float)
+            grid[row] = np.where(np.isnan(status), 0, np.where(status == 1, 2, 1))
+            for col, a in enumerate(alpha):
+                if status[col] == 0:
+                    t = float(point["failure_time"].values[col])
+                    ax.text(col, row, f"{t:.2g}", ha="center", va="center", fontsize=7,
+                            color="white")
+        ax.imshow(grid, cmap=cmap, vmin=0, vmax=2, aspect="auto")
+        ax.set_xticks(range(alpha.size))
+        ax.set_xticklabels([_fmt(a) for a in alpha], fontsize=8)
+        ax.set_yticks(range(len(combos)))
+        ax.set_yticklabels([_material_label(c, z, short=True) for c, z in combos], fontsize=8)
+        ax.set_xlabel(f"alpha_rho ({ND})")
+        ax.set_title(f"layout {layout}", fontsize=10)
+    axes.flat[0].set_ylabel("inner material beta: Ca ratio, impedance ratio Z (density ratio)")
+    fig.legend(handles=[Patch(color="#27ae60", label="completed to t_end"),
+                        Patch(color=UNSTABLE_COLOR, label="unstable (number: the time it stopped)"),
+                        Patch(color="#ececec", label="not run")],
+               loc="lower center", ncol=3, fontsize=9, frameon=False)
+    fig.suptitle(f"Stability of each case at {n_per_length} particles per unit length",
+                 fontsize=11)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    return _save(fig, path)
+
+
+# --- momentum ------------------------------------------------------------------------------------
+
+FLOOR = 1e-17
+
+
+def momentum_drift(run_paths: list, path) -> Path:
+    """Delta M(t) = |J(t) - J(0)|/|J(0)| of each run over time, one panel per layout.
+
+    Colour: the inner material (Ca ratio, impedance ratio); line style: alpha_rho.
+    """
+    plt = _pyplot()
+    from matplotlib.lines import Line2D
+    runs = sorted(((parse_stem(p), p) for p in run_paths),
+                  key=lambda item: tuple(item[0][a] for a in AXES))
+    layouts = list(dict.fromkeys(params["layout"] for params, _ in runs))
+    if not layouts:
+        raise ValueError("no runs given")
+    combos = sorted({(p["Ca_ratio"], p["impedance_ratio"]) for p, _ in runs})
+    alphas = sorted({p["alpha_rho"] for p, _ in runs})
+    fig, axes = plt.subplots(1, len(layouts), figsize=(4.2 * len(layouts), 4.4), squeeze=False,
+                             sharey=True)
+    colors = plt.get_cmap("tab10" if len(combos) <= 10 else "tab20").colors
+    styles = ["-", "--", ":", "-."]
+    largest, unstable = 0.0, 0
+    for ax, layout in zip(axes.flat, layouts):
+        for params, run_path in runs:
+            if params["layout"] != layout:
+                continue
+            ds = _open(run_path)
+            t = ds["time_history"].values
+            dm = ds["momentum_change_history"].values
+            if dm.size:
+                largest = max(largest, float(np.nanmax(dm)))
+            color = colors[combos.index((params["Ca_ratio"], params["impedance_ratio"]))
+                           % len(colors)]
+            style = styles[alphas.index(params["alpha_rho"]) % len(styles)]
+            ax.semilogy(t, np.maximum(dm, FLOOR), style, color=color, lw=1.0, alpha=0.85)
+            if ds.attrs.get("status") == "failed" and t.size:
+                unstable += 1
+                ax.plot(t[-1], max(dm[-1], FLOOR), "x", color="k", ms=7, mew=1.8)
+        ax.axhline(np.finfo(float).eps, color="grey", lw=0.8, ls=":")
+        ax.set_title(f"layout {layout}", fontsize=10)
+        ax.set_xlabel(f"time t ({ND})")
+        ax.grid(True, which="major", alpha=0.3)
+        ax.set_ylim(FLOOR / 2, max(1e-13, 10 * largest))
+    axes.flat[0].set_ylabel(f"relative momentum change Delta M ({ND})")
+    handles = [Line2D([], [], color=colors[k % len(colors)], lw=3,
+                      label="beta: " + _material_label(c, z, short=True))
+               for k, (c, z) in enumerate(combos)]
+    handles += [Line2D([], [], color="k", ls=styles[k % len(styles)], label=f"alpha_rho {_fmt(a)}")
+                for k, a in enumerate(alphas)]
+    handles += [Line2D([], [], color="grey", ls=":", label="machine epsilon 2.2e-16"),
+                Line2D([], [], color="k", marker="x", ls="", label="run became unstable")]
+    ncol = 4
+    fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.suptitle("Momentum conservation: Delta M(t) = |J(t) - J(0)| / |J(0)| with J = sum m u "
+                 f"(values below {FLOOR:g} drawn at {FLOOR:g})\n"
+                 f"{len(runs)} runs, {unstable} of them unstable; largest Delta M: {largest:.2g}",
+                 fontsize=10)
+    rows = -(-len(handles) // ncol)
+    fig.set_figheight(4.4 + 0.22 * rows)
+    fig.tight_layout(rect=(0, 0.045 * rows * 4.4 / fig.get_figheight(), 1, 1))
+    return _save(fig, path)
+
+
+# --- the paper's profiles (sphshock.figures of the other helper) ----------------------------------
+
+def paper_profiles(run_path, times: list[float], path) -> Path:
+    try:
+        from .figures import profile_figure
+    except ImportError as err:
+        raise RuntimeError(f"sphshock.figures is not available ({err}); the profile figures "
+                           "need it") from None
+    _pyplot()
+    ds = _open(run_path)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    profile_figure(ds, times, tmp)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)           # readable like any other output
+    os.replace(tmp, path)
+    return path
+
+
+# --- command line ----------------------------------------------------------------------------------
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sphshock.summary_figures",
+                                     description="figures of a parameter study")
+    sub = parser.add_subparsers(dest="kind", required=True)
+    p = sub.add_parser("errors", help="plateau errors against alpha_rho for one layout")
+    p.add_argument("summary", type=Path)
+    p.add_argument("--layout", required=True)
+    p.add_argument("--n-per-length", type=int, required=True)
+    p.add_argument("--measure", action="append", help="error variable (repeatable)")
+    p.add_argument("--out", type=Path, required=True)
+    p = sub.add_parser("errors-resolution", help="plateau errors against resolution")
+    p.add_argument("summary", type=Path)
+    p.add_argument("--measure", action="append", help="error variable (repeatable)")
+    p.add_argument("--out", type=Path, required=True)
+    p = sub.add_parser("cost", help="cost against resolution")
+    p.add_argument("summary", type=Path)
+    p.add_argument("--out", type=Path, required=True)
+    p = sub.add_parser("stability", help="stability map")
+    p.add_argument("summary", type=Path)
+    p.add_argument("--n-per-length", type=int, required=True)
+    p.add_argument("--out", type=Path, required=True)
+    p = sub.add_parser("momentum", help="momentum drift of runs")
+    p.add_argument("runs", type=Path, nargs="*", help="run files (or --runs-from)")
+    p.add_argument("--runs-from", type=Path, help="a text file with one run path per line")
+    p.add_argument("--out", type=Path, required=True)
+    p = sub.add_parser("profiles", help="the paper's profile figure of one run")
+    p.add_argument("run", type=Path)
+    p.add_argument("--times", type=float, nargs="+", required=True)
+    p.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args(argv)
+
+    if args.kind == "momentum":
+        runs = list(args.runs)
+        if args.runs_from:
+            runs += [Path(line) for line in args.runs_from.read_text().split() if line]
+        out = momentum_drift(runs, args.out)
+    elif args.kind == "profiles":
+        out = paper_profiles(args.run, args.times, args.out)
+    else:
+        ds = _open(args.summary)
+        if args.kind == "errors":
+            out = errors_vs_alpha_rho(ds, args.layout, args.n_per_length, args.out, args.measure)
+        elif args.kind == "errors-resolution":
+            out = errors_vs_resolution(ds, args.out, args.measure)
+        elif args.kind == "cost":
+            out = cost_vs_resolution(ds, args.out)
+        else:
+            out = stability_map(ds, args.n_per_length, args.out)
+    print(f"sphshock figures: wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

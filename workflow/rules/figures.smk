@@ -1,0 +1,123 @@
+# Summary figures (PNG under results/figures/), each marked for `snakemake --report`.
+
+
+localrules:
+    figure_errors_vs_alpha_rho,
+    figure_errors_vs_resolution,
+    figure_cost_vs_resolution,
+    figure_stability_map,
+    figure_momentum_drift,
+    figure_paper_profiles,
+
+
+rule figure_errors_vs_alpha_rho:
+    """Plateau errors against alpha_rho, one figure per layout, one panel per material pair."""
+    input:
+        summary=SUMMARY_NC,
+        code=FIGURE_SOURCES,
+    output:
+        report(
+            f"{FIGURES}/errors_vs_alpha_rho/layout~{{layout}}.png",
+            caption="../report/errors_vs_alpha_rho.rst",
+            category="Plateau errors against alpha_rho",
+            labels={"layout": "{layout}"},
+        ),
+    params:
+        n=figure_n_per_length(),
+    log:
+        "logs/figures/errors_vs_alpha_rho/layout~{layout}.log",
+    shell:
+        "python -m sphshock.summary_figures errors {input.summary} --layout {wildcards.layout} "
+        "--n-per-length {params.n} --out {output} > {log} 2>&1"
+
+
+rule figure_errors_vs_resolution:
+    input:
+        summary=SUMMARY_NC,
+        code=FIGURE_SOURCES,
+    output:
+        report(
+            f"{FIGURES}/errors_vs_resolution.png",
+            caption="../report/errors_vs_resolution.rst",
+            category="Resolution and cost",
+        ),
+    log:
+        "logs/figures/errors_vs_resolution.log",
+    shell:
+        "python -m sphshock.summary_figures errors-resolution {input.summary} "
+        "--out {output} > {log} 2>&1"
+
+
+rule figure_cost_vs_resolution:
+    input:
+        summary=SUMMARY_NC,
+        code=FIGURE_SOURCES,
+    output:
+        report(
+            f"{FIGURES}/cost_vs_resolution.png",
+            caption="../report/cost_vs_resolution.rst",
+            category="Resolution and cost",
+        ),
+    log:
+        "logs/figures/cost_vs_resolution.log",
+    shell:
+        "python -m sphshock.summary_figures cost {input.summary} --out {output} > {log} 2>&1"
+
+
+rule figure_stability_map:
+    input:
+        summary=SUMMARY_NC,
+        code=FIGURE_SOURCES,
+    output:
+        report(
+            f"{FIGURES}/stability_map.png",
+            caption="../report/stability_map.rst",
+            category="Stability and conservation",
+        ),
+    params:
+        n=figure_n_per_length(),
+    log:
+        "logs/figures/stability_map.log",
+    shell:
+        "python -m sphshock.summary_figures stability {input.summary} "
+        "--n-per-length {params.n} --out {output} > {log} 2>&1"
+
+
+rule figure_momentum_drift:
+    input:
+        runs=momentum_runs(),
+        code=FIGURE_SOURCES,
+    output:
+        report(
+            f"{FIGURES}/momentum_drift.png",
+            caption="../report/momentum_drift.rst",
+            category="Stability and conservation",
+        ),
+    log:
+        "logs/figures/momentum_drift.log",
+    shell:
+        "python -m sphshock.summary_figures momentum {input.runs} --out {output} > {log} 2>&1"
+
+
+rule figure_paper_profiles:
+    """Profiles of the paper's benchmark (Figs. 2-6) through sphshock.figures.profile_figure.
+
+    Only requested by `all` when sphshock.figures exists, so the DAG works without it.
+    """
+    input:
+        run=lambda wildcards: paper_case_path(wildcards.alpha_rho),
+        code=module_sources("summary_figures", "figures"),
+    output:
+        report(
+            f"{FIGURES}/profiles/alpha_rho~{{alpha_rho}}.png",
+            caption="../report/paper_profiles.rst",
+            category="Profiles of the paper's benchmark",
+            labels={"alpha_rho": "{alpha_rho}"},
+        ),
+    params:
+        times=" ".join(repr(float(t)) for t in (config.get("paper_profiles") or {}).get("times", [])),
+    log:
+        "logs/figures/profiles/alpha_rho~{alpha_rho}.log",
+    shell:
+        "python -m sphshock.summary_figures profiles {input.run} --times {params.times} "
+        "--out {output} > {log} 2>&1"
