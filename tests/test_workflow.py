@@ -1,0 +1,292 @@
+"""The Snakemake workflow end to end, on a copy of it in a temporary directory.
+
+- the DAG of the shipped config has the number of jobs its axes imply;
+- a tiny real sweep (config/test.yaml) runs, its summary has the grid's dimensions
+  and finite errors, an unstable run is recorded without stopping the sweep, the
+  figures and the report are made;
+- one case is rebuilt by its path; a change of one config value reruns only the
+  cases it touches;
+- an invalid config is refused naming the key;
+- a killed simulation leaves no netCDF a rerun would trust.
+"""
+
+import importlib.util
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from test_study import expected_cases
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
+                                              os.environ.get("PATH", "")])}
+HAVE_ERRORS = importlib.util.find_spec("sphshock.errors") is not None
+HAVE_FIGURES = importlib.util.find_spec("sphshock.figures") is not None
+# (--configfile takes several files: targets go before it, further files after it)
+TEST_CONFIG = ["--configfile", "config/test.yaml"]
+
+
+def workflow_copy(where: Path) -> Path:
+    """The workflow's files (not results/, logs/ or .snakemake/) in a fresh directory."""
+    where.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "Snakefile", where / "Snakefile")
+    for name in ("workflow", "config", "profiles"):
+        shutil.copytree(ROOT / name, where / name)
+    return where
+
+
+def snakemake(workdir: Path, *args, check: bool = True, timeout: float = 300):
+    proc = subprocess.run(SNAKEMAKE + list(args), cwd=workdir, env=ENV, capture_output=True,
+                          text=True, timeout=timeout)
+    output = proc.stdout + proc.stderr
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"
+                             f"{output[-6000:]}")
+    return proc.returncode, output
+
+
+def job_counts(output: str) -> dict:
+    """The 'Job stats' table of Snakemake's output as {rule: count} (empty if none)."""
+    if "Job stats:" not in output:
+        return {}
+    counts = {}
+    for line in output.split("Job stats:", 1)[1].splitlines()[3:]:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def merged_config(*files) -> dict:
+    """The config Snakemake sees: config.yaml updated by each --configfile (lists replaced)."""
+    def update(base, new):
+        for key, value in new.items():
+            if isinstance(value, dict) and isinstance(base.get(key), dict):
+                update(base[key], value)
+            else:
+                base[key] = value
+        return base
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for f in files:
+        update(config, yaml.safe_load(Path(f).read_text()))
+    return config
+
+
+def expected_jobs(config: dict) -> dict:
+    """Jobs of a fresh `snakemake` from the config's axes (and which optional modules exist)."""
+    cases = expected_cases(config)
+    runs = set(cases)
+    layouts = len({c[0] for c in cases})
+    jobs = {"warm_numba_cache": 1, "case_table": 1, "summarize": 1, "all": 1,
+            "case_table_layout": layouts, "summarize_layout": layouts,
+            "figure_stability_map": 1, "figure_momentum_drift": 1, "figure_cost_vs_resolution": 1}
+    if HAVE_ERRORS:
+        jobs["warm_exact_cache"] = 1
+        n = (config.get("figures") or {}).get("n_per_length", config["grids"][0]["n_per_length"][0])
+        jobs["figure_errors_vs_alpha_rho"] = len({c[0] for c in cases if c[1] == n})
+        jobs["figure_errors_vs_resolution"] = 1
+    spec = config.get("paper_profiles")
+    if spec and HAVE_FIGURES:
+        jobs["figure_paper_profiles"] = len(spec["alpha_rho"])
+        runs |= {(spec["layout"], spec["n_per_length"], float(spec["Ca_ratio"]),
+                  float(spec["impedance_ratio"]), float(a)) for a in spec["alpha_rho"]}
+    jobs["simulate"] = len(runs)
+    jobs["total"] = sum(jobs.values())
+    return jobs
+
+
+# --- the DAG --------------------------------------------------------------------------------
+
+def test_default_sweep_dag_has_the_jobs_its_axes_imply(tmp_path):
+    work = workflow_copy(tmp_path / "wf")
+    _, output = snakemake(work, "-n")
+    assert job_counts(output) == expected_jobs(merged_config())
+
+
+def test_larger_study_is_one_file_away(tmp_path):
+    work = workflow_copy(tmp_path / "wf")
+    _, output = snakemake(work, "-n", "--configfile", "config/full.yaml")
+    counts = job_counts(output)
+    expected = expected_jobs(merged_config(ROOT / "config" / "full.yaml"))
+    assert counts == expected
+    assert counts["simulate"] > 3 * expected_jobs(merged_config())["simulate"]
+
+
+def test_lint_only_asks_for_software_environments(tmp_path):
+    work = workflow_copy(tmp_path / "wf")
+    _, output = snakemake(work, "--lint", check=False)
+    findings = [line.strip() for line in output.splitlines() if line.strip().startswith("*")]
+    assert findings, output[-2000:]
+    assert all("conda environment or container" in line for line in findings), findings
+
+
+@pytest.mark.parametrize("grid, words", [
+    ({"alpha_rhoo": [0.4]}, ["Additional properties", "alpha_rhoo"]),
+    ({"alpha_rho": [-0.4]}, ["alpha_rho", "minimum"]),
+    ({"layout": ["sandwhich"]}, ["grids[0] (g).layout", "sandwhich"]),
+])
+def test_invalid_config_is_refused_naming_the_key(tmp_path, grid, words):
+    work = workflow_copy(tmp_path / "wf")
+    bad = {"name": "g", "layout": ["sandwich"], "Ca_ratio": [0.25], "alpha_rho": [0.4],
+           "n_per_length": [100], **grid}
+    (work / "bad.yaml").write_text(yaml.safe_dump({"grids": [bad]}))
+    code, output = snakemake(work, "-n", "--configfile", "bad.yaml", check=False)
+    assert code != 0
+    for word in words:
+        assert word in output, output[-3000:]
+
+
+# --- a tiny real sweep ------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    work = workflow_copy(tmp_path_factory.mktemp("sweep") / "wf")
+    start = time.perf_counter()
+    _, output = snakemake(work, "-j2", *TEST_CONFIG, timeout=600)
+    print(f"tiny sweep: {time.perf_counter() - start:.1f} s")
+    return work, output
+
+
+def test_tiny_sweep_runs_every_job(sweep):
+    work, output = sweep
+    expected = expected_jobs(merged_config(ROOT / "config" / "test.yaml"))
+    assert job_counts(output) == expected
+    assert "steps (100%) done" in output
+
+
+def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
+    work, _ = sweep
+    config = merged_config(ROOT / "config" / "test.yaml")
+    cases = expected_cases(config)
+    with xr.open_dataset(work / "results" / "summary.nc", engine="netcdf4") as ds:
+        ds.load()
+    for axis, k in zip(("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho"),
+                       range(5)):
+        assert sorted(ds[axis].values.tolist()) == sorted({c[k] for c in cases}), axis
+    assert int(ds.attrs["n_cases"]) == len(cases)
+    assert np.isfinite(ds["job_wall_seconds"]).sum() == len(cases)
+    assert np.isfinite(ds["particle_steps_per_second"]).sum() == len(cases)
+    # the run made to fail is recorded as unstable; the sweep went on
+    bad = ds.sel(layout="no_viscosity", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0,
+                 alpha_rho=0.4)
+    assert int(bad["completed"]) == 0 and ds.attrs["n_unstable"] >= 1
+    assert bad["failure_criterion"].item() and float(bad["failure_time"]) < 0.1
+    assert (ds["completed"].sel(layout="sandwich", n_per_length=200) == 1).any()
+    assert np.nanmax(ds["max_momentum_change"].values) < 1e-12
+    if not HAVE_ERRORS:
+        pytest.skip("sphshock.errors is not available: no error table to check")
+    assert {"time", "plateau"} <= set(ds.dims)
+    assert sorted(ds["time"].values.tolist()) == [0.0, *config["output_times"]]
+    completed = ds["completed"] == 1
+    for name in ("rho_mean_rel_error", "p_mean_rel_error", "oscillation", "l1_rho"):
+        worst = ds[name].max(dim=["time", "plateau"]).where(completed)
+        values = worst.values[completed.values]
+        assert values.size and np.isfinite(values).all(), name
+    # the paper's first plateau at t = 0.1 is within a few per cent at n = 200
+    first = ds["rho_mean_rel_error"].sel(layout="sandwich", n_per_length=200, Ca_ratio=0.25,
+                                         impedance_ratio=1.0, alpha_rho=0.4, time=0.1)
+    assert 0 < float(first.max()) < 0.05
+
+
+def test_csv_and_figures_and_report(sweep):
+    work, _ = sweep
+    table = (work / "results" / "summary.csv").read_text().splitlines()
+    assert table[0].startswith("layout,n_per_length,Ca_ratio,impedance_ratio,alpha_rho")
+    assert len(table) > len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
+    pngs = sorted((work / "results" / "figures").rglob("*.png"))
+    assert len(pngs) == sum(v for k, v in expected_jobs(
+        merged_config(ROOT / "config" / "test.yaml")).items() if k.startswith("figure_"))
+    for png in pngs:
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    _, output = snakemake(work, "--report", "report.html", *TEST_CONFIG)
+    html = (work / "report.html").read_text()
+    assert "momentum_drift.png" in html and "stability_map.png" in html
+
+
+def test_one_case_is_rebuilt_by_its_path(sweep):
+    work, _ = sweep
+    target = ("results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
+              "alpha_rho~0.4.nc")
+    (work / target).unlink()
+    _, output = snakemake(work, target, "-j1", *TEST_CONFIG)
+    assert job_counts(output) == {"simulate": 1, "total": 1}
+    with xr.open_dataset(work / target, engine="netcdf4") as ds:
+        assert ds.attrs["status"] == "completed" and ds.sizes["time"] == 3
+
+
+def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
+    work, _ = sweep
+    config = merged_config(ROOT / "config" / "test.yaml")
+    # a new alpha_rho value: only the new cases run
+    grids = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["grids"]
+    grids[0]["alpha_rho"] = grids[0]["alpha_rho"] + [0.2]
+    (work / "more.yaml").write_text(yaml.safe_dump({"grids": grids}))
+    _, output = snakemake(work, "-n", *TEST_CONFIG, "more.yaml")
+    new = len(grids[0]["layout"]) * len(grids[0]["Ca_ratio"]) * len(grids[0]["n_per_length"])
+    assert job_counts(output)["simulate"] == new
+    # a changed layout: only its cases run (Snakemake sees the changed scene overrides)
+    (work / "stack.yaml").write_text(yaml.safe_dump(
+        {"layouts": {"stack": {"stack": {"layers": 3}}}}))
+    _, output = snakemake(work, "-n", *TEST_CONFIG, "stack.yaml")
+    stack_cases = [c for c in expected_cases(config) if c[0] == "stack"]
+    counts = job_counts(output)
+    assert counts["simulate"] == len(stack_cases)
+    assert counts["summarize_layout"] == counts["case_table_layout"] == 1
+
+
+def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
+    work, _ = sweep
+    # a case outside the grid, large enough to be killed mid-way
+    target = ("results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
+              "alpha_rho~0.4.nc")
+    proc = subprocess.Popen(SNAKEMAKE + [target, "-j1", *TEST_CONFIG], cwd=work, env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        pid = _wait_for_run(proc, target)
+        time.sleep(1.0)                                  # let it integrate for a while
+        os.kill(pid, signal.SIGKILL)
+        output, _ = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode != 0, output[-3000:]
+    assert not (work / target).exists()
+    assert not [p for p in (work / target).parent.glob("*.nc")
+                if "n_per_length~6000" in str(p)]
+    # a rerun schedules the case again (no partial file mistaken for a result)
+    _, output = snakemake(work, target, "-n", *TEST_CONFIG)
+    assert job_counts(output) == {"simulate": 1, "total": 1}
+    assert "Missing output files" in output
+
+
+def _wait_for_run(proc: subprocess.Popen, target: str, timeout: float = 60.0) -> int:
+    """The pid of the `sphshock run` process writing `target`, once it has started."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise AssertionError(f"snakemake ended before the run started:\n"
+                                 f"{proc.stdout.read()[-3000:]}")
+        for entry in Path("/proc").iterdir():
+            if not entry.name.isdigit():
+                continue
+            try:
+                argv = (entry / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if (target.encode() in argv and b"run" in argv
+                    and any(a.endswith(b"sphshock") for a in argv)):
+                return int(entry.name)
+        time.sleep(0.1)
+    raise AssertionError("the sphshock run process did not start")
