@@ -17,6 +17,7 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -219,9 +220,14 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
             if status != kernels.STATUS_OK:
                 result.failure = _failure(status, bad, state, particles, scene, t, step)
                 break
-            sample = diagnostics(state.synchronised(plan, eta), particles, t, step)
+            synced = state.synchronised(plan, eta)
+            sample = diagnostics(synced, particles, t, step)
             result.history.append(sample)
-            result.failure = _conservation_failure(result.output_diagnostics[0], sample, scene)
+            # the kernel checks each state before it takes a step from it; this checks the
+            # state reached, so that no output (nor the last state, at t_end) goes unchecked
+            result.failure = (_state_failure(synced, particles, scene, t, step)
+                              or _conservation_failure(result.output_diagnostics[0], sample,
+                                                       scene))
             if result.failure:
                 break
             report(t, scene.t_end, step, time.perf_counter() - wall0)
@@ -267,6 +273,26 @@ def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, 
             "criterion": quantity, "message": message}
 
 
+def _state_failure(snapshot: dict, particles: Particles, scene: Scene, t, step) -> dict | None:
+    """The criteria of `kernels.check_particle` on a synchronised state, in NumPy.
+
+    The first particle (in index order) that breaks one, with the first criterion it breaks
+    in the kernel's order: finite x, rho, u, h; rho > 0; h > 0; x_i > x_(i-1).
+    """
+    x, rho, u, h = (snapshot[k] for k in ("x", "rho", "u", "h"))
+    checks = [(kernels.STATUS_NONFINITE, ~(np.isfinite(x) & np.isfinite(rho) & np.isfinite(u)
+                                          & np.isfinite(h))),
+              (kernels.STATUS_RHO, ~(rho > 0.0)), (kernels.STATUS_H, ~(h > 0.0)),
+              (kernels.STATUS_ORDER, np.concatenate([[False], ~(x[1:] > x[:-1])]))]
+    broken = np.logical_or.reduce([bad for _, bad in checks])
+    if not broken.any():
+        return None
+    bad = int(np.argmax(broken))
+    status = next(code for code, where in checks if where[bad])
+    view = SimpleNamespace(x=x, rho=rho, u=u, h=h)
+    return _failure(status, bad, view, particles, scene, t, step)
+
+
 def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) -> dict | None:
     """Momentum must stay at round-off, and energy may only be dissipated (SPEC.md).
 
@@ -277,7 +303,9 @@ def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) ->
     scale = first.mass * max(abs(layer.u) for layer in scene.layers) or 1.0
     drift = abs(now.momentum - first.momentum) / (abs(first.momentum) or scale)
     rise = (now.energy - first.energy) / (abs(first.energy) or scale)
-    if drift > num.momentum_tolerance:
+    if not (math.isfinite(drift) and math.isfinite(rise)):
+        criterion = "momentum or mechanical energy not finite"
+    elif drift > num.momentum_tolerance:
         criterion = f"momentum drift {drift:.3g} above numerics.momentum_tolerance"
     elif rise > num.energy_tolerance:
         criterion = f"mechanical energy rose by {rise:.3g} of E(0), above numerics.energy_tolerance"

@@ -1,0 +1,21 @@
+name: hard-heavy-in-light
+description: "Hard case: a heavy layer beta (rho0 100:1 of alpha, same Ca) in the paper's sandwich; set materials.beta.rho0 for 10:1 or 1000:1"
+# Stability suite (issue 6, SPEC.md "Hard cases"). Only the density differs between the
+# layers: beta has alpha's stiffness (Ca = 1), so the impedance ratio equals the density
+# ratio and the alpha|beta interface nearly acts as a rigid wall (the reflected shock almost
+# doubles the pressure). The density ratio is the override materials.beta.rho0 (10, 100,
+# 1000); hard-light-in-heavy is the other order.
+materials:
+  alpha: {rho0: 1.0, Ca: 1.0}
+  beta:  {rho0: 100.0, Ca: 1.0}
+  gamma: {rho0: 1.0, Ca: 1.0}
+layers:
+  - {material: gamma, x: [0.0, 0.5], u: 1.0}
+  - {material: alpha, x: [0.5, 0.7]}
+  - {material: beta,  x: [0.7, 0.9]}
+  - {material: alpha, x: [0.9, 1.1]}
+n_per_length: 200
+t_end: 0.35
+output_times: [0.1, 0.2, 0.35]
+numerics: {alpha_rho: 0.4, alpha_u: 1.0, beta: 2.0, eta: 1.2, kappa: 4.0, cfl: 0.1}
+effects: {variable_h: on, viscosity: on, mass_flux: on}
