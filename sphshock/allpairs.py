@@ -8,8 +8,12 @@ import numpy as np
 
 
 def rates(x, u, rho, mass, rho0, Ca, eta=1.2, kappa=4.0, alpha_u=1.0, beta=2.0,
-          alpha_rho=0.4, variable_h=True, viscosity=True, mass_flux=True, h=None):
-    """Return (drho/dt, du/dt, Omega, h) for one state, from dense N x N matrices."""
+          alpha_rho=0.4, variable_h=True, viscosity=True, mass_flux=True, h=None,
+          mass_flux_form="paper"):
+    """Return (drho/dt, du/dt, Omega, h) for one state, from dense N x N matrices.
+
+    `mass_flux_form` as in the scene's effects: "paper" (23), "volume" (23) plus the
+    relaxation to the spacing density, "delta" (delta-SPH in pressure form)."""
     h = eta * mass / rho if variable_h else np.asarray(h, dtype=float)
     p = (rho - rho0) / Ca
     c = 1.0 / np.sqrt(Ca)
@@ -45,7 +49,38 @@ def rates(x, u, rho, mass, rho0, Ca, eta=1.2, kappa=4.0, alpha_u=1.0, beta=2.0,
         rho_mean = 0.5 * (rho[:, None] + rho[None, :])
         term = mass[None, :] * alpha_u * vsig / rho_mean * du_ij * r_ij * dw_mean
         du = du + np.sum(np.where(offdiag & (w_ij < 0), term, 0.0), axis=1)
-    if mass_flux:                                                                       # (23)
+    if mass_flux and mass_flux_form in ("paper", "volume"):                            # (23)
         term = alpha_rho * (p[:, None] - p[None, :]) * vol_j / vsig * r_ij * dw_mean
         drho = drho + np.sum(np.where(offdiag, term, 0.0), axis=1)
+    if mass_flux and mass_flux_form == "volume":
+        drho = drho + alpha_rho * c / h * _interface_weight(x, h, rho0, Ca) * (
+            mass / _spacing_volume(x) - rho)
+    if mass_flux and mass_flux_form == "delta":
+        # renormalised gradient: sum_j (p_j - p_i) dW_ij/dx_i V_j / sum_j (x_j - x_i) dW_ij/dx_i V_j
+        grad_p = (np.sum(np.where(offdiag, -(p[:, None] - p[None, :]) * dw_hi * vol_j, 0.0), 1)
+                  / np.sum(np.where(offdiag, -xij * dw_hi * vol_j, 0.0), 1))
+        xji = -xij
+        jump = (p[None, :] - p[:, None]) - 0.5 * (grad_p[:, None] + grad_p[None, :]) * xji
+        with np.errstate(divide="ignore", invalid="ignore"):
+            laplace = np.where(offdiag, 2.0 * jump * xji / xji ** 2 * dw_mean, 0.0)
+        coefficient = alpha_rho * 0.5 * (h[:, None] + h[None, :]) * 0.5 * (c[:, None] + c[None, :])
+        drho = drho + Ca * np.sum(coefficient * laplace * vol_j, axis=1)
     return drho, du, omega, h
+
+
+def _spacing_volume(x):
+    """(x_{i+1} - x_{i-1})/2, one-sided at the ends (x sorted)."""
+    v = np.empty_like(x)
+    v[1:-1] = 0.5 * (x[2:] - x[:-2])
+    v[0], v[-1] = x[1] - x[0], x[-1] - x[-2]
+    return v
+
+
+def _interface_weight(x, h, rho0, Ca):
+    """0 within 2 h of a material interface, 1 beyond 4 h, linear between."""
+    jump = (np.diff(rho0) != 0) | (np.diff(Ca) != 0)
+    faces = 0.5 * (x[1:] + x[:-1])[jump]
+    if faces.size == 0:
+        return np.ones_like(x)
+    distance = np.min(np.abs(x[:, None] - faces[None, :]), axis=1)
+    return np.clip(0.5 * distance / h - 1.0, 0.0, 1.0)

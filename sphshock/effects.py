@@ -15,6 +15,11 @@ from . import kernels
 from .scene import Scene
 
 EFFECTS = ("variable_h", "viscosity", "mass_flux")
+# The forms of the mass-flux effect, each its own kernel switch (compiled only when used).
+MASS_FLUX_FORMS = ("paper", "volume", "delta")
+FORM_MEANING = {"paper": "the paper's eq. (23)",
+                "volume": "eq. (23) conserving particle volume (no plateau bias)",
+                "delta": "delta-SPH density diffusion in pressure form (Antuono et al. 2010)"}
 
 
 @dataclass(frozen=True)
@@ -23,22 +28,34 @@ class EffectsPlan:
     viscosity: bool
     mass_flux: bool
     reasons: dict
+    mass_flux_form: str = "paper"
 
     def kernel_flags(self) -> tuple:
-        """The switches in the form the kernels take (kernels.ON / kernels.OFF)."""
-        return tuple(kernels.ON if getattr(self, name) else kernels.OFF for name in EFFECTS)
+        """The switches in the form the kernels take (kernels.ON / kernels.OFF):
+        variable_h, viscosity, then one switch per mass-flux form."""
+        flags = [kernels.ON if getattr(self, name) else kernels.OFF for name in EFFECTS[:2]]
+        flags += [kernels.ON if self.mass_flux and self.mass_flux_form == form else kernels.OFF
+                  for form in MASS_FLUX_FORMS]
+        return tuple(flags)
 
     def as_dict(self) -> dict:
-        return {name: {"on": getattr(self, name), "reason": self.reasons[name]}
+        plan = {name: {"on": getattr(self, name), "reason": self.reasons[name]}
                 for name in EFFECTS}
+        if self.mass_flux:
+            plan["mass_flux"]["form"] = self.mass_flux_form
+        return plan
 
     def to_json(self) -> str:
         return json.dumps(self.as_dict())
 
     def summary(self) -> str:
         """One readable block: effect, on/off, reason."""
-        return "\n".join(f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  "
-                         f"{self.reasons[name]}" for name in EFFECTS)
+        lines = [f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  {self.reasons[name]}"
+                 for name in EFFECTS]
+        if self.mass_flux:
+            lines.append(f"  {'':<11}      form {self.mass_flux_form}: "
+                         f"{FORM_MEANING[self.mass_flux_form]}")
+        return "\n".join(lines)
 
 
 def plan_effects(scene: Scene) -> EffectsPlan:
@@ -53,7 +70,7 @@ def plan_effects(scene: Scene) -> EffectsPlan:
         else:
             decided[name] = switch == "on"
             reasons[name] = f"set {switch} in the scene"
-    return EffectsPlan(reasons=reasons, **decided)
+    return EffectsPlan(reasons=reasons, mass_flux_form=scene.effects.mass_flux_form, **decided)
 
 
 def _approaching_layers(scene: Scene) -> list[tuple[int, int]]:

@@ -113,7 +113,8 @@ def run_attributes(result: RunResult) -> dict:
                                 "n_per_length": scene.n_per_length, "t_end": scene.t_end,
                                 **num.model_dump()}),
         "effects": result.plan.to_json(),
-        "effects_used": " ".join(name for name, v in result.plan.as_dict().items() if v["on"]),
+        "effects_used": " ".join(name + (f"({v['form']})" if "form" in v else "")
+                                 for name, v in result.plan.as_dict().items() if v["on"]),
         "material_names": ",".join(scene.material_names),
         "kernel": f"Gaussian, truncated at |x_ij| < kappa max(h_i, h_j), kappa = {num.kappa:g}",
         "dt": result.dt,

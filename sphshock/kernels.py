@@ -13,6 +13,7 @@ pair loops.
 
 import math
 
+import numpy as np
 from numba import njit
 
 ON = (1,)
@@ -92,9 +93,33 @@ def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omeg
 
 
 @njit(cache=True)
-def pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
-               alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
-               viscosity, mass_flux):
+def pressure_gradient(x, p, vol, npairs, pair_i, pair_j, grad, pair_ei, pair_ej, grad_p,
+                      renorm):
+    """Renormalised SPH gradient of p (Antuono et al. 2010), for delta-SPH:
+    grad p_i = sum_j (p_j - p_i) dW_ij/dx_i V_j / sum_j (x_j - x_i) dW_ij/dx_i V_j,
+    exact for linear p, also next to a free end (one-sided neighbours)."""
+    for i in range(x.size):
+        grad_p[i] = 0.0
+        renorm[i] = 0.0
+    for k in range(npairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        r = x[j] - x[i]
+        dwi = r * grad[i] * pair_ei[k]
+        dwj = r * grad[j] * pair_ej[k]
+        dp = p[j] - p[i]
+        grad_p[i] += dp * dwi * vol[j]
+        grad_p[j] += dp * dwj * vol[i]
+        renorm[i] += r * dwi * vol[j]
+        renorm[j] += r * dwj * vol[i]
+    for i in range(x.size):
+        grad_p[i] = grad_p[i] / renorm[i] if renorm[i] > 0.0 else 0.0
+
+
+@njit(cache=True)
+def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
+               grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
+               pair_ej, drho, du, viscosity, mass_flux, volume_flux, delta_diffusion):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
     Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
@@ -102,10 +127,18 @@ def pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
     subtracted (with the mass of the other particle) from j, so total momentum
     is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
     r_ij = sign(x_i - x_j) = -1 and dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
+
+    The dissipative density term is one of three forms (at most one is on):
+    `mass_flux` the paper's (23); `volume_flux` (23) plus a relaxation of rho to the
+    particle spacing (`relax_to_spacing_density`); `delta_diffusion` the delta-SPH term
+    in pressure form (see below).
     """
     for i in range(x.size):
         drho[i] = 0.0
         du[i] = 0.0
+    if len(delta_diffusion):
+        pressure_gradient(x, p, vol, npairs, pair_i, pair_j, grad, pair_ei, pair_ej,
+                          grad_p, renorm)
     for k in range(npairs):
         i = pair_i[k]
         j = pair_j[k]
@@ -120,7 +153,7 @@ def pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
         f = (p_omega[i] * dwi + p_omega[j] * dwj) * inv_rho[i] * inv_rho[j]
         du[i] -= mass[j] * f
         du[j] += mass[i] * f
-        if len(viscosity) or len(mass_flux):
+        if len(viscosity) or len(mass_flux) or len(volume_flux):
             # r_ij * mean dW/dx_i, eq. (21): negative for every pair
             rdw = -0.5 * (dwi + dwj)
             w = -du_ij                            # w_ij = (u_i - u_j) r_ij
@@ -131,26 +164,38 @@ def pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
                     q = alpha_u * vsig * 2.0 / (rho[i] + rho[j]) * du_ij * rdw
                     du[i] += mass[j] * q
                     du[j] -= mass[i] * q
-            if len(mass_flux):
+            if len(mass_flux) or len(volume_flux):
                 # (23), final form: a flux driven by the pressure difference
                 g = alpha_rho * (p[i] - p[j]) / vsig * rdw
                 drho[i] += vol[j] * g
                 drho[j] -= vol[i] * g
+        if len(delta_diffusion):
+            # delta-SPH (Molteni & Colagrossi 2009, Antuono et al. 2010) diffusing p, not
+            # rho: delta h c sum_j psi_ij dW_ij/dx_i V_j with
+            # psi_ij = 2 [(p_j - p_i) - (grad p_i + grad p_j)/2 (x_j - x_i)] / (x_j - x_i),
+            # turned into a density rate by drho = Ca dp. Zero where p is linear in x, so
+            # a density jump at equal pressure stays put.
+            jump = p[j] - p[i] - 0.5 * (grad_p[i] + grad_p[j]) * r
+            b = alpha_rho * (h[i] + h[j]) * 0.25 * (sound[i] + sound[j]) * (
+                grad[i] * pair_ei[k] + grad[j] * pair_ej[k]) * jump
+            drho[i] += vol[j] * b / inv_ca[i]
+            drho[j] -= vol[i] * b / inv_ca[j]
 
 
 @njit(cache=True)
 def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
-                  alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux):
+                  alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux,
+                  volume_flux, delta_diffusion):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
-    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = eight arrays of
+    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = ten arrays of
     length N, filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
-    p/Omega.
+    p/Omega, and (delta_diffusion only) grad p and its renormalisation.
     With variable_h off, h is left as given and Omega = 1.
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
     pair_i, pair_j, pair_ei, pair_ej = pairs
-    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega = work
+    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm = work
     n = x.size
     for i in range(n):
         if len(variable_h):
@@ -171,10 +216,52 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
             omega[i] = 1.0
         cont[i] = rho[i] / omega[i]
         p_omega[i] = p[i] / omega[i]
-    pair_rates(x, u, p, sound, mass, rho, grad, inv_rho, vol, cont, p_omega,
-               alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei, pair_ej, drho, du,
-               viscosity, mass_flux)
+    pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
+               grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
+               pair_ej, drho, du, viscosity, mass_flux, volume_flux, delta_diffusion)
+    if len(volume_flux):
+        relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho)
     return npairs
+
+
+@njit(cache=True)
+def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho):
+    """The `volume` form: D rho_i/Dt += f_i alpha_rho (c_i/h_i) (m_i/V_i - rho_i).
+
+    In 1D a particle's volume is known from its neighbours: V_i = (x_{i+1} - x_{i-1})/2
+    (one-sided at a free end). The mass flux (23) changes rho without moving particles;
+    this term pulls the evolved density back, within a few h/c, to the density the
+    particle spacing implies (a continuous form of the density re-initialisation of
+    Colagrossi & Landrini 2003), so plateaus are not biased. Next to a material
+    interface the SPH spacing is not uniform even in equilibrium, so there (23) acts
+    alone: f_i ramps from 0 at 2 h_i from the nearest interface to 1 at 4 h_i.
+    """
+    n = x.size
+    if n < 2:
+        return
+    # distance to the nearest material interface (midway between unlike neighbours)
+    distance = np.full(n, np.inf)
+    last = -np.inf
+    for i in range(n):
+        if i > 0 and (rho0[i - 1] != rho0[i] or inv_ca[i - 1] != inv_ca[i]):
+            last = 0.5 * (x[i - 1] + x[i])
+        distance[i] = x[i] - last
+    last = np.inf
+    for i in range(n - 1, -1, -1):
+        if i < n - 1 and (rho0[i + 1] != rho0[i] or inv_ca[i + 1] != inv_ca[i]):
+            last = 0.5 * (x[i + 1] + x[i])
+        distance[i] = min(distance[i], last - x[i])
+    for i in range(n):
+        weight = min(1.0, max(0.0, 0.5 * distance[i] / h[i] - 1.0))
+        if weight == 0.0:
+            continue
+        if i == 0:
+            volume = x[1] - x[0]
+        elif i == n - 1:
+            volume = x[i] - x[i - 1]
+        else:
+            volume = 0.5 * (x[i + 1] - x[i - 1])
+        drho[i] += weight * alpha_rho * sound[i] / h[i] * (mass[i] / volume - rho[i])
 
 
 @njit(cache=True)
@@ -208,7 +295,8 @@ def state_is_sound(x, rho, u, h):
 @njit(cache=True)
 def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
-            pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux):
+            pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux,
+            volume_flux, delta_diffusion):
     """`nsteps` leapfrog steps of eqs. (19c-f), in place.
 
     State on entry: x^k, (rho, u)^(k-1/2) and the rates of step k-1 taken with
@@ -234,7 +322,8 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
                     return step, status, i
         npairs = compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa,
                                alpha_u, beta, alpha_rho, pairs, work, drho, du,
-                               variable_h, viscosity, mass_flux)
+                               variable_h, viscosity, mass_flux, volume_flux,
+                               delta_diffusion)
         if npairs < 0:
             return step, -1, -1
         kick = 0.5 * (dt_prev + dt)

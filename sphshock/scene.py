@@ -74,6 +74,9 @@ class Effects(_Strict):
     variable_h: Switch = "on"
     viscosity: Switch = "on"
     mass_flux: Switch = "on"
+    # The form of the dissipative density term when mass_flux is on: the paper's (23),
+    # (23) keeping the particle volumes consistent, or delta-SPH diffusing pressure.
+    mass_flux_form: Literal["paper", "volume", "delta"] = "paper"
     # `auto` keeps h constant when the predicted largest compression rho/rho0 - 1 is below this
     compression_threshold: float = Field(0.01, ge=0)
 

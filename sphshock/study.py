@@ -459,21 +459,24 @@ def module_sources(*names: str) -> list[str]:
 def warm_numba_cache(out: str | Path | None = None) -> dict:
     """Compile (or load) the kernel for every combination of effects, once.
 
-    Every case uses one of the 2^3 combinations of variable_h, viscosity and
-    mass_flux; compiling all of them (~12 s from a cold cache) before the
-    simulations start means no job compiles, and concurrent jobs only read the
+    Every case uses one of the 16 combinations of variable_h, viscosity and
+    mass_flux (off, or on in one of its forms); compiling all of them (~25 s from a
+    cold cache) before the simulations start means no job compiles, and concurrent jobs only read the
     cache. `solver.warm_up` holds a file lock while compiling, so two warm-ups
     (or a job started by hand) never write the cache together.
     """
     import time
-    from . import kernels
+    from .effects import MASS_FLUX_FORMS, EffectsPlan
     from .solver import warm_up
     timings = {}
     start = time.perf_counter()
-    for flags in itertools.product((kernels.ON, kernels.OFF), repeat=3):
-        name = ",".join(f"{effect}={'on' if len(flag) else 'off'}"
-                        for effect, flag in zip(("variable_h", "viscosity", "mass_flux"), flags))
-        timings[name] = warm_up(flags)
+    for variable_h, viscosity, form in itertools.product(
+            (True, False), (True, False), (None, *MASS_FLUX_FORMS)):
+        plan = EffectsPlan(variable_h, viscosity, form is not None, {},
+                           mass_flux_form=form or "paper")
+        name = (f"variable_h={'on' if variable_h else 'off'},"
+                f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}")
+        timings[name] = warm_up(plan.kernel_flags())
     report = {"total_seconds": time.perf_counter() - start, "variants": timings}
     if out:
         # the flag file holds no timings: re-making it gives the same bytes (Snakemake

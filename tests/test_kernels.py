@@ -25,11 +25,12 @@ def test_truncation_at_kappa_4_drops_less_than_e_minus_16():
     assert 2 * tail < math.exp(-16)
 
 
-def random_state(n=60, seed=1):
+def random_state(n=60, seed=1, layered=False):
+    """A random state; `layered`: three layers of materials instead of a random mix."""
     rng = np.random.default_rng(seed)
     x = np.sort(rng.uniform(0.0, 1.0, n))
     x += np.arange(n) * 1e-3                       # keep particles apart
-    materials = rng.integers(0, 3, n)
+    materials = np.repeat([0, 1, 2], -(-n // 3))[:n] if layered else rng.integers(0, 3, n)
     rho0 = np.array([1.0, 0.5, 2.0])[materials]
     Ca = np.array([1.0, 0.25, 4.0])[materials]
     rho = rho0 * rng.uniform(0.7, 1.6, n)
@@ -38,8 +39,9 @@ def random_state(n=60, seed=1):
     return x, u, rho, mass, rho0, Ca
 
 
-def plan(variable_h=True, viscosity=True, mass_flux=True):
-    return EffectsPlan(variable_h, viscosity, mass_flux, {e: "test" for e in EFFECTS})
+def plan(variable_h=True, viscosity=True, mass_flux=True, form="paper"):
+    return EffectsPlan(variable_h, viscosity, mass_flux, {e: "test" for e in EFFECTS},
+                       mass_flux_form=form)
 
 
 @pytest.mark.parametrize("switches", [(True, True, True), (True, False, False),
@@ -57,6 +59,28 @@ def test_numba_rates_equal_all_pairs_numpy(switches):
     assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, np.abs(drho - ref_drho).max()
     assert np.abs(du - ref_du).max() <= 1e-12 * scale_u, np.abs(du - ref_du).max()
     assert np.allclose(omega, ref_omega, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("form", ["paper", "volume", "delta"])
+@pytest.mark.parametrize("variable_h", [True, False])
+def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
+    """Each form of the dissipative density term, on a layered random state (so that the
+    volume form has particles far from an interface and near one)."""
+    x, u, rho, mass, rho0, Ca = random_state(n=90, seed=3, layered=True)
+    numerics = Numerics(kappa=12.0, alpha_rho=0.7, alpha_u=1.0, beta=2.0, eta=1.2)
+    h_fixed = 1.2 * mass / rho0
+    drho, du, _ = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics,
+                                 plan(variable_h, True, True, form),
+                                 h=None if variable_h else h_fixed)
+    ref_drho, ref_du, _, _ = allpairs.rates(
+        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.7,
+        variable_h=variable_h, h=h_fixed, mass_flux_form=form)
+    without, _, _, _ = allpairs.rates(
+        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.7,
+        variable_h=variable_h, h=h_fixed, mass_flux=False)
+    assert np.abs(ref_drho - without).max() > 1e-3 * np.abs(ref_drho).max()   # the term acts
+    assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()
+    assert np.abs(du - ref_du).max() <= 1e-12 * np.abs(ref_du).max()
 
 
 def test_rates_conserve_momentum_pair_by_pair():
