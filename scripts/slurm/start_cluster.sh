@@ -26,8 +26,10 @@
 #   SPHSHOCK_SLURM_MEM_PER_CPU  DefMemPerCPU in MB                      [1000]
 #   SPHSHOCK_SLURM_TIMEOUT    seconds to wait for the node to be idle   [60]
 #
-# Exit status: 0 when the node is idle; 1 with one line saying why otherwise
-# (2 when the machine cannot host the daemons: not root, not Debian 12, install failed).
+# Exit status: 0 when the node is idle; 2 when this machine cannot host the cluster (not
+# root, no apt-get, not Debian 12, the install failed, a SLURM of its own is configured or
+# running); 1 when a daemon fails to start or the node does not become idle. Each failure
+# prints one line saying why (and the end of the daemon's log).
 set -euo pipefail
 
 STATE=${SPHSHOCK_SLURM_STATE:-/var/lib/sphshock-slurm}
@@ -160,12 +162,12 @@ fi
 ctld=$(live_pid "$STATE/slurmctld.pid" slurmctld)
 slurmd_pid=$(live_pid "$STATE/slurmd.pid" slurmd)
 other=$(foreign_pid slurmctld "$ctld")
-[ -z "$other" ] || die "a slurmctld not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
+[ -z "$other" ] || cannot "a slurmctld not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
 other=$(foreign_pid slurmd "$slurmd_pid")
-[ -z "$other" ] || die "a slurmd not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
+[ -z "$other" ] || cannot "a slurmd not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
 
 if [ -e "$CONF" ] && ! head -n 1 "$CONF" | grep -qF "$MARK"; then
-    die "$CONF exists and was not written by this script: this machine has a SLURM configuration of its own; not touching it"
+    cannot "$CONF exists and was not written by this script: this machine has a SLURM configuration of its own; not touching it"
 fi
 
 host=$(hostname -s)
