@@ -27,6 +27,8 @@ layouts:
   stack:
     scene: zisis2013  # gamma | six layers of 0.1, alpha and beta alternating, on [0.5,1.1)
     stack: {layers: 6, x: [0.5, 1.1], materials: [alpha, beta]}
+  homogeneous:
+    scene: homogeneous  # gamma | alpha [0.5,1.1): one material, no interface (accuracy study)
 
 grids:
   # alpha_rho x Ca ratio x layout at one resolution (impedance ratio 1):
@@ -70,3 +72,29 @@ paper_profiles:
   impedance_ratio: 1.0
   alpha_rho: [0.0, 0.4]
   times: [0.1, 0.2, 0.35]
+
+# Accuracy and cost (sphshock/accuracy.py): `snakemake -j2 accuracy_cost`, not part of the
+# default sweep. Work-precision over resolution and alpha_rho (runs under results/runs/, made
+# by the simulate rule, dt following h through time_step.cfl), the cheapest setting per
+# error threshold, and the cost of each effect; results/accuracy_cost.nc and .txt,
+# figures under results/accuracy/figures/.
+accuracy:
+  grids:
+    - name: accuracy
+      layout: [sandwich, bilayer, homogeneous]   # one material pair per layout
+      Ca_ratio: [0.25]
+      alpha_rho: [0.0, 0.2, 0.4]
+      n_per_length: [100, 200, 400, 800, 1600, 3200, 6400]
+  variable: rho               # errors of rho (or p, u)
+  target: plateau_mean        # the error of the cheapest-setting table
+  thresholds: [0.01, 0.005, 0.001]
+  fit_min_n_per_length: 200   # convergence orders and cost exponents fitted over n >= this
+  reference_cells: 16000      # Godunov reference where the chained exact solution stops
+  effects:                    # each effect switched off in turn, one layout, two resolutions
+    layout: sandwich
+    n_per_length: [400, 1600]
+    alpha_rho: 0.4
+    switches: [variable_h, viscosity, mass_flux]
+    variants:                 # scene overrides per variant
+      paper_impact: {}        # u = 1: without viscosity the particles cross within steps
+      weak_impact: {layers.0.u: 0.1}   # u = 0.1: every switch can run

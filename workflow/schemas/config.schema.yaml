@@ -162,6 +162,66 @@ properties:
         items: {type: number, minimum: 0}
         default: [0.4]
 
+  accuracy:
+    description: >
+      the accuracy and cost study (sphshock/accuracy.py; `snakemake -j2 accuracy_cost`):
+      its own grids of cases (expanded like the study's), the error measure and thresholds
+      of the cheapest-setting table, and the effect runs
+    type: object
+    additionalProperties: false
+    required: [grids]
+    properties:
+      grids:
+        description: as the study's grids; each layout must have one (Ca_ratio, impedance_ratio)
+        $ref: "#/properties/grids"
+      variable:
+        description: the variable whose errors are measured
+        enum: [rho, p, u]
+        default: rho
+      target:
+        description: the error measure of the cheapest-setting table
+        enum: [plateau_mean, plateau_max, l1, oscillation]
+        default: plateau_mean
+      thresholds:
+        description: error thresholds of the cheapest-setting table (relative)
+        $ref: "#/$defs/positive_numbers"
+        default: [0.01, 0.005, 0.001]
+      fit_min_n_per_length:
+        description: convergence orders and cost exponents are fitted over n_per_length >= this
+        type: number
+        minimum: 0
+        default: 0
+      reference_cells:
+        description: cells of the Godunov reference (as summary.reference_cells); null the default
+        type: [integer, "null"]
+        minimum: 100
+        default: null
+      effects:
+        description: each effect switched off in turn for one layout at a few resolutions
+        type: object
+        additionalProperties: false
+        required: [layout, n_per_length, alpha_rho, switches, variants]
+        properties:
+          layout: {type: string}
+          n_per_length:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+          alpha_rho: {type: number, minimum: 0}
+          switches:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [variable_h, viscosity, mass_flux]}
+          variants:
+            description: variant name -> scene overrides (dotted keys)
+            type: object
+            minProperties: 1
+            propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+            additionalProperties:
+              $ref: "#/$defs/dotted_overrides"
+
   paper_profiles:
     description: the paper's benchmark case whose profiles (Figs. 2-6) are drawn; null for none
     type: [object, "null"]
