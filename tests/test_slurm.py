@@ -9,8 +9,9 @@ the workflow through `snakemake --workflow-profile profiles/slurm` (executor slu
   partition; the aggregation rules ran locally (no SLURM job);
 - the summary equals the one of the same sweep run locally (`snakemake -j2`), every
   variable but the costs (wall, CPU and compile times, memory);
-- the README's grouping recipe (--groups simulate=sims --group-components sims=N --cores 1)
-  puts several cases into one SLURM job of one CPU;
+- the README's grouping recipe (--groups simulate=sims --group-components sims=N --cores 1),
+  run at the same time in another copy on one layout's cases, puts two cases into one SLURM
+  job of one CPU asking for the sum of their wall times, with the same results;
 - scripts/slurm/stop_cluster.sh stops the cluster afterwards, however the test ended.
 
 Skipped, saying why, where the machine cannot host the daemons (not root, no apt-get, not
@@ -25,6 +26,7 @@ import re
 import shutil
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -42,7 +44,8 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
                                               os.environ.get("PATH", "")])}
 PROFILE = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
-PARTITION = str(PROFILE["default-resources"]["slurm_partition"])
+# the test cluster's partition is the profile's (the plugin takes the default one if unset)
+PARTITION = str(PROFILE.get("default-resources", {}).get("slurm_partition", "normal"))
 
 # Four cases on top of config/test.yaml: two layouts x two alpha_rho, at n_l = 100.
 SWEEP = {"grids": [
@@ -56,6 +59,9 @@ TARGET = "results/summary.nc"
 SLURM_OPTIONS = ["--workflow-profile", "profiles/slurm", "--slurm-status-command", "squeue",
                  "--slurm-init-seconds-before-status-checks", "2",
                  "--slurm-keep-successful-logs"]
+# The README's recipe for many short cases (here 2 per job), on the sandwich layout's cases.
+GROUPING = ["--groups", "simulate=sims", "--group-components", "sims=2", "--cores", "1"]
+GROUPED_TARGET = "results/summary/layout~sandwich.nc"
 RUN_TIMEOUT = 420
 # Variables that measure cost, not results: they differ between any two runs.
 COST = re.compile(r"seconds|rss|per_second|_mb$")
@@ -89,6 +95,12 @@ class Snakemake:
             self.proc = subprocess.Popen(
                 ["timeout", "-k", "10", str(RUN_TIMEOUT), *SNAKEMAKE, *args], cwd=workdir,
                 env=ENV, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        self.end = None
+        threading.Thread(target=self._watch, daemon=True).start()
+
+    def _watch(self):
+        self.proc.wait()
+        self.end = time.perf_counter()
 
     def wait(self):
         """(output, seconds) once it has ended; AssertionError if it failed."""
@@ -98,16 +110,12 @@ class Snakemake:
             if self.proc.poll() is None:
                 self.proc.kill()
                 self.proc.wait()
-        seconds = time.perf_counter() - self.start
+        seconds = (self.end or time.perf_counter()) - self.start
         output = self.log.read_text()
         if code != 0:
             raise AssertionError(f"snakemake {' '.join(self.args)} failed ({code}) after "
                                  f"{seconds:.0f} s:\n{output[-6000:]}\n{cluster_report()}")
         return output, seconds
-
-
-def snakemake(workdir: Path, *args):
-    return Snakemake(workdir, *args).wait()
 
 
 def cluster_report() -> str:
@@ -153,8 +161,8 @@ def case_runs(workdir: Path) -> dict[str, Path]:
     return runs
 
 
-def summary(workdir: Path) -> xr.Dataset:
-    with xr.open_dataset(workdir / TARGET, engine="netcdf4") as ds:
+def summary(workdir: Path, target: str = TARGET) -> xr.Dataset:
+    with xr.open_dataset(workdir / target, engine="netcdf4") as ds:
         return ds.load()
 
 
@@ -240,26 +248,34 @@ def cluster():
 
 @pytest.fixture(scope="module")
 def sweeps(cluster, tmp_path_factory):
-    """The sweep through SLURM and, at the same time, locally (-j2) in another copy: the
-    local run fills the time the SLURM run waits for the queue. Whichever compiles the
-    Numba kernels first, the other loads them (a file lock)."""
-    slurm = workflow_copy(tmp_path_factory.mktemp("slurm") / "wf")
-    local = workflow_copy(tmp_path_factory.mktemp("local") / "wf")
-    slurm_run = Snakemake(slurm, TARGET, *SLURM_OPTIONS, *CONFIG)
-    local_run = Snakemake(local, TARGET, "-j2", *CONFIG)
-    try:
-        local_output, local_seconds = local_run.wait()
-    finally:
-        output, seconds = slurm_run.wait()
-    print(f"SLURM sweep: {seconds:.1f} s, local sweep at the same time: {local_seconds:.1f} s")
-    return {"slurm": slurm, "local": local, "output": output,
-            "jobs": slurm_jobs(run_id(output))}
+    """Three runs at once, each in its own copy of the workflow: the sweep through SLURM, the
+    sandwich layout's cases through SLURM grouped by the README's recipe, and the sweep
+    locally (-j2), which fills the time the SLURM runs wait for the queue. Whichever
+    compiles the Numba kernels first, the others load them (a file lock)."""
+    works = {name: workflow_copy(tmp_path_factory.mktemp(name) / "wf")
+             for name in ("slurm", "grouped", "local")}
+    runs = {
+        "slurm": Snakemake(works["slurm"], TARGET, *SLURM_OPTIONS, *CONFIG),
+        "grouped": Snakemake(works["grouped"], GROUPED_TARGET, *SLURM_OPTIONS, *GROUPING,
+                             *CONFIG),
+        "local": Snakemake(works["local"], TARGET, "-j2", *CONFIG),
+    }
+    outputs, failures = {}, []
+    for name, run in runs.items():
+        try:
+            outputs[name], seconds = run.wait()
+            print(f"{name} run: {seconds:.1f} s")
+        except AssertionError as err:
+            failures.append(f"{name}: {err}")
+    assert not failures, "\n".join(failures)
+    return {"works": works, "outputs": outputs,
+            "jobs": {name: slurm_jobs(run_id(outputs[name])) for name in ("slurm", "grouped")}}
 
 
 # --- the tests -------------------------------------------------------------------------------
 
 def test_every_case_ran_as_its_own_slurm_job(cluster, sweeps):
-    work, output, jobs = sweeps["slurm"], sweeps["output"], sweeps["jobs"]
+    work, output, jobs = sweeps["works"]["slurm"], sweeps["outputs"]["slurm"], sweeps["jobs"]["slurm"]
     runs = case_runs(work)
     n_cases = int(summary(work).attrs["n_cases"])
     assert len(runs) == n_cases >= 4, sorted(runs)
@@ -288,7 +304,7 @@ def test_every_case_ran_as_its_own_slurm_job(cluster, sweeps):
 
 
 def test_summary_equals_the_local_sweep(sweeps):
-    slurm, local = summary(sweeps["slurm"]), summary(sweeps["local"])
+    slurm, local = summary(sweeps["works"]["slurm"]), summary(sweeps["works"]["local"])
     compared = assert_same_results(slurm, local)
     # the comparison covers the error measures and the stability outcome, and they hold
     # numbers (not only NaN)
@@ -300,28 +316,36 @@ def test_summary_equals_the_local_sweep(sweeps):
     print(f"compared {len(compared)} variables: {', '.join(compared)}")
 
 
-def test_grouping_puts_several_cases_into_one_job(sweeps):
-    """The README's recipe for many short cases: two cases rerun in one SLURM job of 1 CPU."""
-    work = sweeps["slurm"]
+def test_grouping_puts_several_cases_into_one_job(cluster, sweeps):
+    """The README's recipe for many short cases: the sandwich layout's two cases in one SLURM
+    job of 1 CPU, asking for the sum of their wall times; the same results as locally."""
+    work, jobs = sweeps["works"]["grouped"], sweeps["jobs"]["grouped"]
     runs = case_runs(work)
-    again = sorted(runs)[:2]
-    before = {}
-    for key in again:
-        with xr.open_dataset(runs[key], engine="netcdf4") as ds:
-            before[key] = ds.load()
-        runs[key].unlink()
-    targets = [str(runs[key].relative_to(work)) for key in again]
-    output, seconds = snakemake(work, *targets, *SLURM_OPTIONS, "--groups", "simulate=sims",
-                                "--group-components", "sims=2", "--cores", "1", *CONFIG)
-    print(f"grouped rerun of 2 cases: {seconds:.1f} s")
-    jobs = slurm_jobs(run_id(output))
-    assert len(jobs) == 1, jobs
-    job = jobs[0]
-    assert job["state"] == "COMPLETED" and job["cpus"] == "1", job
+    assert len(runs) == 2 and all(key.startswith("sandwich_") for key in runs), sorted(runs)
+    assert all(job["state"] == "COMPLETED" and job["node"] == cluster for job in jobs), jobs
+    grouped = [job for job in jobs if job["comment"] != "rule_warm_numba_cache"]
+    assert len(grouped) == 1 and len(jobs) == 2, jobs
+    job = grouped[0]
+    assert job["cpus"] == "1", job
+    single = {j["time_limit"] for j in sweeps["jobs"]["slurm"]
+              if j["comment"].startswith("rule_simulate_wildcards_sandwich_")}
+    assert len(single) == 1, single
+    assert minutes(job["time_limit"]) == 2 * minutes(single.pop()), job
     logs = list((work / ".snakemake" / "slurm_logs").glob(f"group_*/**/{job['id']}.log"))
     assert len(logs) == 1, logs
     text = logs[0].read_text()
-    for key, target in zip(again, targets):
-        assert f"output: {target}" in text, (target, text[-3000:])
-        with xr.open_dataset(runs[key], engine="netcdf4") as ds:
-            xr.testing.assert_identical(ds.load().drop_attrs(), before[key].drop_attrs())
+    for path in runs.values():
+        assert f"output: {path.relative_to(work)}" in text, (path, text[-3000:])
+    compared = assert_same_results(summary(work, GROUPED_TARGET),
+                                   summary(sweeps["works"]["local"], GROUPED_TARGET))
+    assert "rho_mean_rel_error" in compared, compared
+
+
+def minutes(limit: str) -> int:
+    """A squeue time limit ([days-]hours:minutes:seconds or minutes:seconds) in minutes."""
+    days, _, clock = limit.rpartition("-")
+    parts = [int(x) for x in clock.split(":")]
+    while len(parts) < 3:
+        parts.insert(0, 0)
+    hours, mins, secs = parts
+    return (int(days or 0) * 24 + hours) * 60 + mins + (secs > 0)
