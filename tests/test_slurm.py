@@ -4,6 +4,8 @@ scripts/slurm/start_cluster.sh installs (if missing) and starts Debian 12's slur
 slurmd and munged as a single-node cluster; a small sweep then runs in a temporary copy of
 the workflow through `snakemake --workflow-profile profiles/slurm` (executor slurm):
 
+- the jobs find `python` and `sphshock` of this environment although the SLURM runs are
+  started with a PATH without its bin/ (the workflow hands its own PATH to the jobs);
 - every simulation case ran as its own SLURM job (the jobs of the run, listed by squeue
   with the comment the plugin gives each job: rule and wildcards), in the profile's
   partition; the aggregation rules ran locally (no SLURM job);
@@ -43,6 +45,14 @@ LOCK = Path("/var/lock/sphshock-slurm-test.lock")     # one SLURM test at a time
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
                                               os.environ.get("PATH", "")])}
+# The SLURM runs get a PATH without this Python's bin/ (where `sphshock` and `snakemake`
+# live): their jobs find them only because the workflow puts the bin/ of the Python that
+# runs Snakemake first on PATH (workflow/rules/common.smk) and sbatch --export=ALL hands
+# that PATH on to every job.
+_BIN = Path(sys.executable).parent
+SLURM_ENV = {**os.environ, "PATH": os.pathsep.join(
+    [p for p in os.environ.get("PATH", "").split(os.pathsep)
+     if p and Path(p) != _BIN and Path(p).resolve() != _BIN.resolve()] + [os.defpath])}
 PROFILE = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
 # the test cluster's partition is the profile's (the plugin takes the default one if unset)
 PARTITION = str(PROFILE.get("default-resources", {}).get("slurm_partition", "normal"))
@@ -88,13 +98,13 @@ class Snakemake:
     """snakemake in workdir, started now, output to a file; killed after RUN_TIMEOUT (a lone
     SIGTERM is ignored while jobs run, hence timeout -k)."""
 
-    def __init__(self, workdir: Path, *args):
+    def __init__(self, workdir: Path, *args, env=ENV):
         self.args, self.log = args, workdir.parent / f"{workdir.name}.snakemake.out"
         self.start = time.perf_counter()
         with open(self.log, "w") as out:
             self.proc = subprocess.Popen(
                 ["timeout", "-k", "10", str(RUN_TIMEOUT), *SNAKEMAKE, *args], cwd=workdir,
-                env=ENV, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+                env=env, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
         self.end = None
         threading.Thread(target=self._watch, daemon=True).start()
 
@@ -255,9 +265,9 @@ def sweeps(cluster, tmp_path_factory):
     works = {name: workflow_copy(tmp_path_factory.mktemp(name) / "wf")
              for name in ("slurm", "grouped", "local")}
     runs = {
-        "slurm": Snakemake(works["slurm"], TARGET, *SLURM_OPTIONS, *CONFIG),
+        "slurm": Snakemake(works["slurm"], TARGET, *SLURM_OPTIONS, *CONFIG, env=SLURM_ENV),
         "grouped": Snakemake(works["grouped"], GROUPED_TARGET, *SLURM_OPTIONS, *GROUPING,
-                             *CONFIG),
+                             *CONFIG, env=SLURM_ENV),
         "local": Snakemake(works["local"], TARGET, "-j2", *CONFIG),
     }
     outputs, failures = {}, []
