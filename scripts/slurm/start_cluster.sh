@@ -80,8 +80,9 @@ show_log() {
 
 # --- can this machine host it? ------------------------------------------------------------
 [ "$(id -u)" = 0 ] || cannot "this script must run as root (it installs packages and starts daemons as root and as the munge user); run: sudo $0"
-command -v dpkg-query > /dev/null && command -v apt-get > /dev/null \
-    || cannot "no apt-get/dpkg-query: this script uses Debian 12's packages"
+if ! command -v dpkg-query > /dev/null || ! command -v apt-get > /dev/null; then
+    cannot "no apt-get/dpkg-query: this script uses Debian 12's packages"
+fi
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -36,7 +36,7 @@ is_running() {
 if [ -n "$(live_pid "$STATE/slurmctld.pid" slurmctld)" ] && command -v squeue > /dev/null; then
     jobs=$(squeue -h -t PENDING,RUNNING,CONFIGURING,COMPLETING,SUSPENDED -o '%i' 2>/dev/null || true)
     if [ -n "$jobs" ]; then
-        say "cancelling jobs $(echo $jobs)"
+        say "cancelling jobs $(echo "$jobs" | tr '\n' ' ')"
         # shellcheck disable=SC2086
         scancel $jobs 2>/dev/null || true
         for _ in $(seq 40); do
