@@ -124,6 +124,18 @@ done
 mkdir -p "$STATE"
 chmod 755 "$STATE"
 
+# --- a SLURM of this machine's own? ---------------------------------------------------
+ctld=$(live_pid "$STATE/slurmctld.pid" slurmctld)
+slurmd_pid=$(live_pid "$STATE/slurmd.pid" slurmd)
+other=$(foreign_pid slurmctld "$ctld")
+[ -z "$other" ] || cannot "a slurmctld not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
+other=$(foreign_pid slurmd "$slurmd_pid")
+[ -z "$other" ] || cannot "a slurmd not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
+
+if [ -e "$CONF" ] && ! head -n 1 "$CONF" | grep -qF "$MARK"; then
+    cannot "$CONF exists and was not written by this script: this machine has a SLURM configuration of its own; not touching it"
+fi
+
 # --- munge ---------------------------------------------------------------------------------
 if [ ! -s /etc/munge/munge.key ]; then
     say "creating /etc/munge/munge.key"
@@ -160,17 +172,6 @@ else
 fi
 
 # --- slurm.conf ------------------------------------------------------------------------------
-ctld=$(live_pid "$STATE/slurmctld.pid" slurmctld)
-slurmd_pid=$(live_pid "$STATE/slurmd.pid" slurmd)
-other=$(foreign_pid slurmctld "$ctld")
-[ -z "$other" ] || cannot "a slurmctld not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
-other=$(foreign_pid slurmd "$slurmd_pid")
-[ -z "$other" ] || cannot "a slurmd not started by this script runs (pid $other): this machine has a SLURM of its own; stop it first or use it"
-
-if [ -e "$CONF" ] && ! head -n 1 "$CONF" | grep -qF "$MARK"; then
-    cannot "$CONF exists and was not written by this script: this machine has a SLURM configuration of its own; not touching it"
-fi
-
 host=$(hostname -s)
 node_line=$(slurmd -C | head -n 1)
 case "$node_line" in
