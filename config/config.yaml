@@ -29,6 +29,9 @@ layouts:
     stack: {layers: 6, x: [0.5, 1.1], materials: [alpha, beta]}
   homogeneous:
     scene: homogeneous  # gamma | alpha [0.5,1.1): one material, no interface (accuracy study)
+  stack12:
+    scene: zisis2013  # gamma | twelve layers of 0.05 (10 particles at n = 200) on [0.5,1.1)
+    stack: {layers: 12, x: [0.5, 1.1], materials: [alpha, beta]}
 
 grids:
   # alpha_rho x Ca ratio x layout at one resolution (impedance ratio 1):
@@ -88,6 +91,7 @@ accuracy:
   variable: rho               # errors of rho (or p, u)
   target: plateau_mean        # the error of the cheapest-setting table
   thresholds: [0.01, 0.005, 0.001]
+  cost: wall_seconds          # time axis: wall_seconds or cpu_seconds (solver), job_wall_seconds
   fit_min_n_per_length: 200   # convergence orders and cost exponents fitted over n >= this
   reference_cells: 16000      # Godunov reference where the chained exact solution stops
   effects:                    # each effect switched off in turn, one layout, two resolutions
@@ -98,3 +102,57 @@ accuracy:
     variants:                 # scene overrides per variant
       paper_impact: {}        # u = 1: without viscosity the particles cross within steps
       weak_impact: {layers.0.u: 0.1}   # u = 0.1: every switch can run
+
+# Stability map (sphshock/stability.py): `snakemake -j2 stability_map`, not part of the default
+# sweep. Density ratio x Ca ratio x alpha_rho on the bilayer and sandwich layouts at a coarse
+# resolution, and at equal stiffness (Ca ratio 1) again at a finer one, where the limit moves.
+# Runs under results/runs/ (the simulate rule; t_end, output_times and time step as above).
+# A case is unstable (stopped by the stability guard), inaccurate (completed, but the worst
+# `measure` over the headline plateaus and output times is above `threshold`) or stable.
+# results/stability/: summary.nc, cases.csv, limits.csv, limits.txt (the limiting density
+# ratio per alpha_rho, also printed), figures/stability_map.png.
+stability:
+  grids:
+    - name: stability-map
+      layout: [bilayer, sandwich]
+      Ca_ratio: [0.0001, 0.01, 1.0, 100.0]
+      density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
+      alpha_rho: [0.0, 0.2, 0.4, 0.8]
+      n_per_length: [100]
+    - name: stability-resolution
+      layout: [bilayer, sandwich]
+      Ca_ratio: [1.0]
+      density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
+      alpha_rho: [0.0, 0.4, 0.8]
+      n_per_length: [200]
+  measure: p_mean_rel_error   # relative error of p = relative error of the compression rho - rho0
+  threshold: 0.1
+  n_per_length: 100           # resolution of the map's main rows
+
+# Interface treatments side by side (issue 8; sphshock/treatments.py):
+# `snakemake -j2 treatments`, not part of the default target. Each treatment is a form of the
+# dissipative density term (effects.mass_flux_form): paper = eq. (23); volume = (23) with the
+# density relaxed to the particle spacing away from interfaces; delta = delta-SPH density
+# diffusion in pressure form. alpha_rho is each one's strength. Runs under results/runs/;
+# results/treatments/: summary.nc, measures.csv, headline.txt, work_precision.png.
+treatments:
+  grids:
+    - name: treatments-paper-case        # the paper's benchmark, weakly reflecting (Z = 1)
+      layout: [sandwich]
+      Ca_ratio: [0.25]
+      mass_flux_form: [paper, volume, delta]
+      alpha_rho: [0.1, 0.4, 1.0]
+      n_per_length: [200, 400, 800]
+    - name: treatments-reflecting        # alpha into a ten times denser beta: strong reflection
+      layout: [bilayer]
+      Ca_ratio: [0.25]
+      density_ratio: [10.0]
+      mass_flux_form: [paper, volume, delta]
+      alpha_rho: [0.1, 0.4, 1.0]
+      n_per_length: [200, 400, 800]
+    - name: treatments-stack             # twelve layers a few smoothing lengths thick
+      layout: [stack12]
+      Ca_ratio: [0.25]
+      mass_flux_form: [paper, volume, delta]
+      alpha_rho: [0.1, 0.4, 1.0]
+      n_per_length: [200, 400, 800]

@@ -11,7 +11,9 @@ every output time:
 ``interface``  per material interface (a contact between two layers, moving with the
                material): the oscillation measure max |p_i - p_exact(x_i)| over the
                particles within osc_h h_i of the exact contact, relative to the contact
-               pressure; and the position error of the SPH interface (the mean of the
+               pressure (not measured while the exact p varies by more than
+               WAVE_FRACTION of that within (osc_h + margin_h) h of the contact: a wave
+               crossing the interface, whose own width is no oscillation); and the position error of the SPH interface (the mean of the
                ends of the two particles beside it, each particle reaching half its
                length m/rho from its centre).
 ``shock``      per shock: the SPH shock position (where rho crosses the mean of the two
@@ -52,6 +54,9 @@ from .io import atomic_output
 from .scene import Scene, scene_from_dict
 
 ZERO_FRACTION = 1e-6
+# An interface is not measured for oscillations while a wave crosses it: the exact p varies
+# by more than this fraction of the contact pressure near it.
+WAVE_FRACTION = 0.02
 
 # column name -> (long_name, kind: "f" float, "i" int, "s" string)
 COLUMNS = {
@@ -174,8 +179,14 @@ def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, o
                    material=f"{c['left_material']}|{c['right_material']}", layer=c["left_layer"],
                    x_left=c["x"], x_right=c["x"], n_particles=int(near.sum()), exact_p=c["p"],
                    exact_u=c["u"], scale_p=scale, **common)
-        if near.any():
+        # a wave passing the interface right now (the exact p is not flat within
+        # osc_h + margin_h smoothing lengths) is no oscillation: not measured then
+        window = np.abs(x - c["x"]) <= (osc_h + margin_h) * h
+        crossing = bool(window.any() and np.ptp(ex["p"][window]) > WAVE_FRACTION * scale)
+        if near.any() and not crossing:
             row["oscillation"] = float(np.max(np.abs(p[near] - ex["p"][near])) / scale)
+        if crossing:
+            row["label"] += " (a wave is crossing it: oscillation not measured)"
         left = np.flatnonzero(layer == c["left_layer"])
         right = np.flatnonzero(layer == c["right_layer"])
         if left.size and right.size:

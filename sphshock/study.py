@@ -8,7 +8,8 @@ A config (``config/config.yaml``, checked against
   layers alternating between two materials). Layers of material ``alpha`` are the
   *outer* material, layers of ``beta`` the *inner* one.
 - ``grids``: one or more products of the axes ``layout``, ``n_per_length``,
-  ``Ca_ratio``, ``impedance_ratio`` and ``alpha_rho``. The study is the union of the
+  ``Ca_ratio``, ``impedance_ratio``, ``mass_flux_form`` (the interface treatment,
+  default ``[paper]``) and ``alpha_rho``. The study is the union of the
   grids; a case that two grids share is run once.
 
 How a case becomes a scene (the rule the workflow documents):
@@ -22,13 +23,14 @@ How a case becomes a scene (the rule the workflow documents):
 - ``materials.beta.Ca = Ca_ratio * materials.alpha.Ca`` and
   ``materials.beta.rho0 = density_ratio * materials.alpha.rho0`` (alpha is
   rho0 = 1, Ca = 1 in every built-in scene, so the ratios are beta's values);
-- ``numerics.alpha_rho`` and ``n_per_length`` from the axes; ``numerics.dt = null`` and
+- ``numerics.alpha_rho``, ``effects.mass_flux_form`` and ``n_per_length`` from the axes; ``numerics.dt = null`` and
   ``numerics.cfl`` from ``time_step.cfl``, so the time step follows the resolution
   (cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013);
 - ``t_end`` and ``output_times`` of the config, then the layout's and the config's
   ``overrides`` (dotted scene keys).
 
-Each case has one path, ``layout~L/n_per_length~N/Ca_ratio~C/impedance_ratio~Z/alpha_rho~A``
+Each case has one path,
+``layout~L/n_per_length~N/Ca_ratio~C/impedance_ratio~Z/mass_flux_form~F/alpha_rho~A``
 (values written as Python prints them), under ``results/runs/`` (``.nc``), ``logs/runs/``
 and ``results/benchmarks/runs/``. This module never imports Snakemake; the
 workflow calls it.
@@ -47,10 +49,13 @@ from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
 
+from .effects import MASS_FLUX_FORMS
 from .scene import Scene, SceneError, builtin_names, load_scene, scene_from_dict
 
-AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
+AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "mass_flux_form", "alpha_rho")
 FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
+STRING_AXES = ("layout", "mass_flux_form")
+DEFAULT_FORM = "paper"
 OUTER, INNER = "alpha", "beta"
 
 RUN_DIR = "results/runs"
@@ -136,6 +141,7 @@ class Case:
     Ca_ratio: float
     impedance_ratio: float
     alpha_rho: float
+    mass_flux_form: str = DEFAULT_FORM     # effects.mass_flux_form: the interface treatment
 
     @property
     def stem(self) -> str:
@@ -179,7 +185,8 @@ def parse_stem(path: str | Path) -> dict:
     if missing:
         raise StudyError(f"{path}: not a case path (missing {', '.join(missing)})")
     return {"layout": values["layout"], "n_per_length": int(values["n_per_length"]),
-            **{axis: float(values[axis]) for axis in FLOAT_AXES}}
+            **{axis: float(values[axis]) for axis in FLOAT_AXES},
+            "mass_flux_form": values["mass_flux_form"]}
 
 
 # --- the study ------------------------------------------------------------------------------
@@ -230,8 +237,9 @@ class Study:
     def _expand(self) -> tuple[list[Case], dict]:
         cases, grids_of = [], {}
         for grid in self.config["grids"]:
-            for layout, n, ca, alpha in itertools.product(
-                    grid["layout"], grid["n_per_length"], grid["Ca_ratio"], grid["alpha_rho"]):
+            for layout, n, ca, form, alpha in itertools.product(
+                    grid["layout"], grid["n_per_length"], grid["Ca_ratio"],
+                    grid.get("mass_flux_form", [DEFAULT_FORM]), grid["alpha_rho"]):
                 ca = float(ca)
                 if "density_ratio" in grid:
                     zs = [impedance_ratio(ca, float(d)) for d in grid["density_ratio"]]
@@ -239,7 +247,8 @@ class Study:
                     zs = [float(z) for z in grid.get("impedance_ratio", [1.0])]
                 for z in zs:
                     case = Case(layout=layout, n_per_length=int(n), Ca_ratio=ca,
-                                impedance_ratio=z, alpha_rho=float(alpha))
+                                impedance_ratio=z, alpha_rho=float(alpha),
+                                mass_flux_form=str(form))
                     if case not in grids_of:
                         cases.append(case)
                         grids_of[case] = []
@@ -256,7 +265,11 @@ class Study:
         if text["layout"] not in self.layouts:
             raise StudyError(f"layout~{text['layout']}: unknown layout; known: "
                              f"{', '.join(self.layouts)}")
+        if text["mass_flux_form"] not in MASS_FLUX_FORMS:
+            raise StudyError(f"mass_flux_form~{text['mass_flux_form']}: unknown form; known: "
+                             f"{', '.join(MASS_FLUX_FORMS)}")
         case = Case(layout=text["layout"], n_per_length=int(text["n_per_length"]),
+                    mass_flux_form=text["mass_flux_form"],
                     **{axis: float(text[axis]) for axis in FLOAT_AXES})
         for axis in AXES[1:]:
             canonical = format_value(getattr(case, axis))
@@ -321,6 +334,7 @@ class Study:
         out["t_end"] = float(self.config["t_end"])
         out["output_times"] = [float(t) for t in self.config["output_times"]]
         out["numerics.alpha_rho"] = case.alpha_rho
+        out["effects.mass_flux_form"] = case.mass_flux_form
         out["numerics.dt"] = None
         out["numerics.cfl"] = float(self.config.get("time_step", {}).get("cfl", 0.1))
         out.update(self.layouts[case.layout].get("overrides") or {})

@@ -14,7 +14,8 @@ case: the axes and the paths of its run, benchmark and log; see
   interface oscillations, shock positions, L1 errors, keyed by output time and
   plateau), whatever numeric variables it has.
 
-The result has dimensions ``layout, n_per_length, Ca_ratio, impedance_ratio, alpha_rho``
+The result has dimensions ``layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form,
+alpha_rho``
 (NaN where a combination was not run: the grids need not fill the product) and the
 error table's own (``time, plateau``). It is written as netCDF (netCDF4 engine,
 temporary file then rename) and as a tidy CSV with one row per case, time and plateau.
@@ -37,7 +38,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .study import AXES, FLOAT_AXES
+from .study import AXES, FLOAT_AXES, STRING_AXES
 
 # Per-case variables: name -> (long_name, units).
 CASE_VARIABLES = {
@@ -78,6 +79,8 @@ COORDINATES = {
     "Ca_ratio": ("Cauchy number of the inner material beta over the outer alpha", "1"),
     "impedance_ratio": ("acoustic impedance rho0 c = rho0/sqrt(Ca) of the inner material beta "
                         "over the outer alpha's", "1"),
+    "mass_flux_form": ("interface treatment effects.mass_flux_form: paper (eq. 23), volume "
+                       "(23 with rho relaxed to the particle spacing), delta (delta-SPH)", ""),
     "alpha_rho": ("strength alpha_rho of the dissipative mass flux, eq. (23)", "1"),
     "density_ratio": ("reference density rho0 of beta over alpha's: impedance_ratio "
                       "sqrt(Ca_ratio)", "1"),
@@ -212,7 +215,8 @@ def _typed_axes(frame: pd.DataFrame) -> pd.DataFrame:
     for axis in FLOAT_AXES:
         frame[axis] = frame[axis].astype(float)
     frame["n_per_length"] = frame["n_per_length"].astype(np.int64)
-    frame["layout"] = frame["layout"].astype(str).astype(object)
+    for axis in STRING_AXES:
+        frame[axis] = frame[axis].astype(str).astype(object)
     return frame
 
 
@@ -284,7 +288,7 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
         # the table's descriptions of the exact solution (states, bounds, labels) follow from
         # the physics alone: they are stored without alpha_rho, taken from the run that
         # reached the most output times
-        physics = [a for a in AXES if a != "alpha_rho"] + table_keys
+        physics = [a for a in AXES if a not in ("alpha_rho", "mass_flux_form")] + table_keys
         per_physics = [c for c in numeric if is_descriptor(c)]
         per_run = [c for c in numeric if c not in per_physics]
         merged = [ds, _to_dataset(tables[index + per_run], index, ())]
@@ -368,8 +372,8 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool
         "source": f"sphshock {code_version()} (sphshock.summary)",
         "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}"
                    " sphshock.summary",
-        "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio and alpha_rho are the "
-                           "grid axes; combinations that were not run are NaN (empty strings). "
+        "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form and "
+                           "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
                            "time and plateau key the error table of sphshock.errors (plateau is "
                            "the table's row key within a time; see kind and label)",
         "margin_h": float(margin_h),

@@ -68,6 +68,22 @@ def _fmt(value) -> str:
     return f"{float(value):g}"
 
 
+def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
+    """The summary at one interface treatment (mass_flux_form), that axis dropped.
+
+    The figures of the sweep compare alpha_rho, ratios and layouts for one treatment;
+    the treatments are compared side by side by `sphshock.treatments`."""
+    if "mass_flux_form" not in ds.dims:
+        return ds
+    forms = [str(f) for f in ds["mass_flux_form"].values]
+    if form not in forms:
+        if len(forms) != 1:
+            raise ValueError(f"the summary has no runs with mass_flux_form {form!r} "
+                             f"(it has {', '.join(forms)})")
+        form = forms[0]
+    return ds.sel(mass_flux_form=form, drop=True)
+
+
 def _open(path) -> xr.Dataset:
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
@@ -182,6 +198,7 @@ def _material_label(ca: float, z: float, short: bool = False) -> str:
 
 def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
                         measures: list[str] | None = None) -> Path:
+    ds = one_form(ds)
     plt = _pyplot()
     measures = measures or default_measures(ds)
     if not measures:
@@ -273,6 +290,7 @@ def _group_label(group: dict) -> str:
 
 
 def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
+    ds = one_form(ds)
     plt = _pyplot()
     groups = resolution_groups(ds)
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.4 + 0.3 * 2 * max(1, len(groups))))
@@ -317,6 +335,7 @@ def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
 
 
 def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None) -> Path:
+    ds = one_form(ds)
     plt = _pyplot()
     measures = measures or default_measures(ds)
     groups = resolution_groups(ds)
@@ -357,6 +376,7 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
 # --- stability ---------------------------------------------------------------------------------
 
 def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
+    ds = one_form(ds)
     plt = _pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch

@@ -61,9 +61,18 @@ def test_paths_name_their_parameters_and_read_back(study):
         assert study.case_from_wildcards(case.params() | {
             a: st.format_value(getattr(case, a)) for a in st.AXES}) == case
     wild = {"layout": "sandwich", "n_per_length": "200", "Ca_ratio": "0.25",
-            "impedance_ratio": "1.0", "alpha_rho": "0.40"}
+            "impedance_ratio": "1.0", "mass_flux_form": "paper", "alpha_rho": "0.40"}
     with pytest.raises(st.StudyError, match="alpha_rho~0.40: write the value as 0.4"):
         study.case_from_wildcards(wild)
+    with pytest.raises(st.StudyError, match="mass_flux_form~riemann: unknown form"):
+        study.case_from_wildcards(wild | {"alpha_rho": "0.4", "mass_flux_form": "riemann"})
+
+
+def test_mass_flux_form_axis_sets_the_scene_and_names_the_path(study):
+    case = st.Case("sandwich", 400, 0.25, 1.0, 0.4, mass_flux_form="volume")
+    assert "/mass_flux_form~volume/alpha_rho~0.4" in case.run_path
+    assert study.scene(case).effects.mass_flux_form == "volume"
+    assert study.scene(st.Case("sandwich", 400, 0.25, 1.0, 0.4)).effects.mass_flux_form == "paper"
 
 
 def test_paper_case_becomes_the_paper_scene(study):
@@ -197,7 +206,8 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     ds, tidy = sm.build_summary(fake_cases, error_table=fake_error_table, log=lambda s: None)
     assert set(ds.dims) == {*st.AXES, "time", "plateau"}
     assert ds.sizes["layout"] == 2 and ds.sizes["alpha_rho"] == 2 and ds.sizes["Ca_ratio"] == 2
-    point = dict(layout="sandwich", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0)
+    point = dict(layout="sandwich", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0,
+                 mass_flux_form="paper")
     # error measures keep alpha_rho (even where they do not vary with it); descriptions
     # of the exact solution and labels do not have it
     assert "alpha_rho" in ds["rho_mean_rel_error"].dims
@@ -206,7 +216,7 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     assert float(err) == pytest.approx(0.024)
     # the unstable case is recorded, with fewer output times
     bad = ds.sel(layout="sandwich", n_per_length=100, Ca_ratio=4.0, impedance_ratio=1.0,
-                 alpha_rho=0.4)
+                 mass_flux_form="paper", alpha_rho=0.4)
     assert int(bad["completed"]) == 0 and bad["failure_criterion"].item() == "density rho <= 0"
     assert np.isnan(bad["rho_mean_rel_error"].sel(time=0.2)).all()
     assert ds.attrs["n_cases"] == 4 and ds.attrs["n_unstable"] == 1
@@ -226,7 +236,9 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     sm.write_summary(ds, tmp_path / "s.nc")
     with xr.open_dataset(tmp_path / "s.nc", engine="netcdf4") as back:
         back.load()
-    assert back["label"].sel({**point, "time": 0.1, "plateau": 2}).item() == "interface 2"
+    physics = {k: v for k, v in point.items() if k != "mass_flux_form"}
+    assert "mass_flux_form" not in back["label"].dims       # the exact solution's, like alpha_rho
+    assert back["label"].sel({**physics, "time": 0.1, "plateau": 2}).item() == "interface 2"
     assert back["oscillation"].sel({**point, "alpha_rho": 0.0, "time": 0.1, "plateau": 2}) == 0.05
 
 

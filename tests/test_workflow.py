@@ -179,6 +179,7 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
     assert np.isfinite(ds["particle_steps_per_second"]).sum() == len(cases)
     # the run made to fail is recorded as unstable; the sweep went on
     bad = ds.sel(layout="no_viscosity", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0,
+                 mass_flux_form="paper",
                  alpha_rho=0.4)
     assert int(bad["completed"]) == 0 and ds.attrs["n_unstable"] >= 1
     assert bad["failure_criterion"].item() and float(bad["failure_time"]) < 0.1
@@ -195,14 +196,16 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
         assert values.size and np.isfinite(values).all(), name
     # the paper's first plateau at t = 0.1 is within a few per cent at n = 200
     first = ds["rho_mean_rel_error"].sel(layout="sandwich", n_per_length=200, Ca_ratio=0.25,
-                                         impedance_ratio=1.0, alpha_rho=0.4, time=0.1)
+                                         impedance_ratio=1.0, mass_flux_form="paper",
+                                         alpha_rho=0.4, time=0.1)
     assert 0 < float(first.max()) < 0.05
 
 
 def test_csv_and_figures_and_report(sweep):
     work, _ = sweep
     table = (work / "results" / "summary.csv").read_text().splitlines()
-    assert table[0].startswith("layout,n_per_length,Ca_ratio,impedance_ratio,alpha_rho")
+    assert table[0].startswith("layout,n_per_length,Ca_ratio,impedance_ratio,mass_flux_form,"
+                               "alpha_rho")
     assert len(table) > len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
     pngs = sorted((work / "results" / "figures").rglob("*.png"))
     assert len(pngs) == sum(v for k, v in expected_jobs(
@@ -217,7 +220,7 @@ def test_csv_and_figures_and_report(sweep):
 def test_one_case_is_rebuilt_by_its_path(sweep):
     work, _ = sweep
     target = ("results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
-              "alpha_rho~0.4.nc")
+              "mass_flux_form~paper/alpha_rho~0.4.nc")
     (work / target).unlink()
     _, output = snakemake(work, target, "-j1", *TEST_CONFIG)
     assert job_counts(output) == {"simulate": 1, "total": 1}
@@ -249,7 +252,7 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
     work, _ = sweep
     # a case outside the grid, large enough to be killed mid-way
     target = ("results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
-              "alpha_rho~0.4.nc")
+              "mass_flux_form~paper/alpha_rho~0.4.nc")
     proc = subprocess.Popen(SNAKEMAKE + [target, "-j1", *TEST_CONFIG], cwd=work, env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:

@@ -17,6 +17,7 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
+from sphshock.effects import MASS_FLUX_FORMS
 from sphshock.study import (AXES, NUMBER_PATTERN, Study, StudyError, module_sources,
                             path_pattern, run_sources, BENCHMARK_DIR, LOG_DIR, RUN_DIR)
 
@@ -53,6 +54,7 @@ wildcard_constraints:
     Ca_ratio=NUMBER_PATTERN,
     impedance_ratio=NUMBER_PATTERN,
     alpha_rho=NUMBER_PATTERN,
+    mass_flux_form="|".join(MASS_FLUX_FORMS),
 
 
 def case_of(wildcards):
@@ -69,10 +71,11 @@ def scene_inputs(wildcards):
     return [path] if path else []
 
 
-def study_layouts():
-    """Layouts that have cases (in the order of the config)."""
-    used = {case.layout for case in STUDY.cases}
-    return [name for name in STUDY.layout_names if name in used]
+def study_layouts(study=None):
+    """Layouts that have cases in a study (default the main one), in the order of the config."""
+    study = study or STUDY
+    used = {case.layout for case in study.cases}
+    return [name for name in study.layout_names if name in used]
 
 
 def layout_runs(layout):
@@ -109,7 +112,7 @@ def paper_case_path(alpha_rho):
         "layout": spec["layout"], "n_per_length": str(spec["n_per_length"]),
         "Ca_ratio": repr(float(spec["Ca_ratio"])),
         "impedance_ratio": repr(float(spec["impedance_ratio"])),
-        "alpha_rho": repr(float(alpha_rho))}).run_path
+        "mass_flux_form": "paper", "alpha_rho": repr(float(alpha_rho))}).run_path
 
 
 def profile_figures():
@@ -124,7 +127,9 @@ def summary_figures():
            f"{FIGURES}/cost_vs_resolution.png"]
     if HAVE_ERRORS:
         out += [f"{FIGURES}/errors_vs_alpha_rho/layout~{name}.png" for name in figure_layouts()]
-        out += [f"{FIGURES}/errors_vs_resolution.png"]
+        # the figure draws points run at three or more resolutions (summary_figures)
+        if any(len(grid["n_per_length"]) >= 3 for grid in config["grids"]):
+            out += [f"{FIGURES}/errors_vs_resolution.png"]
     return out
 
 

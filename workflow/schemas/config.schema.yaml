@@ -116,11 +116,21 @@ properties:
             impedance_ratio = density_ratio / sqrt(Ca_ratio)
           $ref: "#/$defs/positive_numbers"
         alpha_rho:
-          description: strength of the dissipative mass flux, eq. (23)
+          description: strength of the dissipative mass flux, eq. (23) (of the treatment chosen)
           type: array
           minItems: 1
           uniqueItems: true
           items: {type: number, minimum: 0}
+        mass_flux_form:
+          description: >
+            interface treatments (effects.mass_flux_form): paper = eq. (23); volume = (23)
+            with the density relaxed to the particle spacing (no plateau bias); delta =
+            delta-SPH density diffusion in pressure form
+          type: array
+          minItems: 1
+          uniqueItems: true
+          default: [paper]
+          items: {enum: [paper, volume, delta]}
         n_per_length:
           description: particles per unit length, eq. (18)
           type: array
@@ -186,6 +196,12 @@ properties:
         description: error thresholds of the cheapest-setting table (relative)
         $ref: "#/$defs/positive_numbers"
         default: [0.01, 0.005, 0.001]
+      cost:
+        description: >
+          the time of the work-precision axis, the Pareto fronts and the cheapest settings:
+          the solver's wall or CPU time of the time loop, or the whole job's wall time
+        enum: [wall_seconds, cpu_seconds, job_wall_seconds]
+        default: wall_seconds
       fit_min_n_per_length:
         description: convergence orders and cost exponents are fitted over n_per_length >= this
         type: number
@@ -241,3 +257,56 @@ properties:
         type: array
         minItems: 1
         items: {type: number, minimum: 0}
+
+  stability:
+    description: >
+      the stability map (sphshock/stability.py; `snakemake -j2 stability_map`): its own grids
+      of cases (expanded like the study's, with its t_end, output_times and time step), and the
+      error measure and threshold above which a completed case counts as inaccurate
+    type: object
+    additionalProperties: false
+    required: [grids]
+    properties:
+      grids:
+        description: as the study's grids (density_ratio or impedance_ratio, Ca_ratio, alpha_rho)
+        $ref: "#/properties/grids"
+      measure:
+        description: >
+          error variable of the summary (sphshock.errors' table, e.g. p_mean_rel_error,
+          rho_mean_rel_error), taken worst over the output times and the headline plateaus
+        type: string
+        default: p_mean_rel_error
+      threshold:
+        description: a completed case whose worst measure is above this is inaccurate
+        type: number
+        exclusiveMinimum: 0
+        default: 0.1
+      n_per_length:
+        description: resolution of the map's main rows (default the first case's)
+        type: integer
+        minimum: 1
+      reference_cells:
+        description: cells of the Godunov reference (as summary.reference_cells; default that)
+        type: [integer, "null"]
+        minimum: 100
+
+  treatments:
+    description: >
+      interface treatments side by side (sphshock/treatments.py; `snakemake -j2 treatments`):
+      grids like the study's, with mass_flux_form as an axis
+    type: object
+    additionalProperties: false
+    required: [grids]
+    properties:
+      grids:
+        $ref: "#/properties/grids"
+      headline_layout:
+        description: layout of the headline check on the paper's benchmark
+        type: string
+        default: sandwich
+      headline_n_per_length:
+        description: resolution of the headline check
+        type: integer
+        minimum: 1
+        default: 400
+
