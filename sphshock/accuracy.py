@@ -64,7 +64,7 @@ MEASURES = {
     "l1": ("l1_{v}", "L1 error of the whole {v} profile"),
     "oscillation": ("oscillation", "largest |p - p_exact| near an interface, relative"),
 }
-WORK_PRECISION_MEASURES = ("plateau_mean", "plateau_max", "l1")
+WORK_PRECISION_MEASURES = ("plateau_mean", "plateau_max", "l1", "oscillation")
 COST_VARIABLES = {
     "wall_seconds": ("solver wall time of the time loop (no start-up, no compilation)", "s"),
     "cpu_seconds": ("solver CPU time of the time loop", "s"),
@@ -222,7 +222,7 @@ class AccuracyStudy(Study):
         words = ["--thresholds", *(repr(float(t)) for t in block.get("thresholds",
                                                                        [0.01, 0.005, 0.001]))]
         for key, flag in (("variable", "--variable"), ("target", "--target"),
-                          ("fit_min_n_per_length", "--fit-min-n"),
+                          ("fit_min_n_per_length", "--fit-min-n"), ("cost", "--cost"),
                           ("reference_cells", "--reference-cells")):
             if block.get(key) is not None:
                 words += [flag, str(block[key])]
@@ -359,7 +359,7 @@ def add_analysis(ds: xr.Dataset, thresholds, target: str = "plateau_mean",
     order = np.full((len(scenes), len(alphas), len(measures)), np.nan)
     order_err, order_points = np.full_like(order, np.nan), np.zeros(order.shape, np.int64)
     exponents = {name: np.full((len(scenes), len(alphas), 2), np.nan)
-                 for name in ("wall_seconds", "job_wall_seconds")}
+                 for name in ("wall_seconds", "cpu_seconds", "job_wall_seconds")}
     front = np.zeros(ds["error"].shape, dtype=np.int8)
     for s, scene in enumerate(scenes):
         for a, alpha in enumerate(alphas):
@@ -384,7 +384,8 @@ def add_analysis(ds: xr.Dataset, thresholds, target: str = "plateau_mean",
     ds["convergence_order_points"] = (dims3, order_points, {
         "long_name": "resolutions the convergence order was fitted to", "units": "1"})
     for name, values in exponents.items():
-        what = "solver wall time" if name == "wall_seconds" else "job wall time"
+        what = {"wall_seconds": "solver wall time", "cpu_seconds": "solver CPU time",
+                "job_wall_seconds": "job wall time"}[name]
         ds[f"cost_exponent_{name}"] = (("scene", "alpha_rho"), values[..., 0], {
             "long_name": f"fitted exponent e of {what} ~ n_per_length^e (least squares in "
                          f"log-log over n_per_length >= {fit_min_n:g})", "units": "1"})
@@ -395,7 +396,8 @@ def add_analysis(ds: xr.Dataset, thresholds, target: str = "plateau_mean",
                      "of the scene is both faster and more accurate)", "units": "1"})
 
     thresholds = [float(t) for t in thresholds]
-    names = ("n_per_length", "alpha_rho", "wall_seconds", "job_wall_seconds", "error")
+    names = ("n_per_length", "alpha_rho", "wall_seconds", "cpu_seconds", "job_wall_seconds",
+             "error")
     table = {name: np.full((len(scenes), len(thresholds)), np.nan) for name in names}
     for s, scene in enumerate(scenes):
         part = ds.sel(scene=scene).stack(setting=("alpha_rho", "n_per_length"))
@@ -407,7 +409,7 @@ def add_analysis(ds: xr.Dataset, thresholds, target: str = "plateau_mean",
             table["n_per_length"][s, k] = part["n_per_length"].values[best]
             table["alpha_rho"][s, k] = part["alpha_rho"].values[best]
             table["error"][s, k] = err[best]
-            for name in ("wall_seconds", "job_wall_seconds"):
+            for name in ("wall_seconds", "cpu_seconds", "job_wall_seconds"):
                 if name in part:
                     table[name][s, k] = part[name].values[best]
     ds = ds.assign_coords(threshold=("threshold", thresholds, {
@@ -474,12 +476,15 @@ def effect_records(effects: pd.DataFrame, variable: str = "rho", margin_h: float
     if frame.empty:
         return frame
     base = frame[frame["off"] == BASELINE].set_index(["variant", "n_per_length"])
-    ratios = {"time_ratio": [], **{f"error_change_{m}": [] for m in MEASURES}}
+    ratios = {"time_ratio": [], "cpu_time_ratio": [],
+              **{f"error_change_{m}": [] for m in MEASURES}}
     for row in frame.to_dict("records"):
         key = (row["variant"], row["n_per_length"])
         ref = base.loc[key] if key in base.index else None
         ok = ref is not None and row["completed"] == 1 and ref["completed"] == 1
         ratios["time_ratio"].append(row["wall_seconds"] / ref["wall_seconds"] if ok else np.nan)
+        ratios["cpu_time_ratio"].append(row["cpu_seconds"] / ref["cpu_seconds"] if ok
+                                        else np.nan)
         for m in MEASURES:
             ratios[f"error_change_{m}"].append(
                 row[f"error_{m}"] - ref[f"error_{m}"] if ok else np.nan)
@@ -501,6 +506,8 @@ EFFECT_COLUMNS = {
     "n_steps": COST_VARIABLES["n_steps"],
     "time_ratio": ("solver wall time over that of the run with every effect on (< 1: the "
                    "effect costs time)", "1"),
+    "cpu_time_ratio": ("solver CPU time over that of the run with every effect on (less "
+                       "sensitive than wall time to other load on the machine)", "1"),
 }
 
 
@@ -540,15 +547,15 @@ def effects_dataset(records: pd.DataFrame) -> xr.Dataset:
 
 def build(cases: pd.DataFrame, effects: pd.DataFrame | None, *, thresholds,
           variable: str = "rho", target: str = "plateau_mean", fit_min_n: float = 0,
-          margin_h: float = 4.0, reference_cells: int | None = None,
-          log=None) -> tuple[xr.Dataset, pd.DataFrame]:
+          cost: str = "wall_seconds", margin_h: float = 4.0,
+          reference_cells: int | None = None, log=None) -> tuple[xr.Dataset, pd.DataFrame]:
     """The accuracy-cost dataset from the accuracy case table and the effect-run table."""
     from .summary import build_summary
     log = log or (lambda line: print(line, file=sys.stderr))
     summary, tidy = build_summary(cases, margin_h=margin_h, reference_cells=reference_cells,
                                   log=log)
     ds = add_analysis(curves(summary, scene_points(cases), variable), thresholds, target,
-                      fit_min_n)
+                      fit_min_n, cost)
     if effects is not None and len(effects):
         eff = effects_dataset(effect_records(effects, variable, margin_h, reference_cells, log))
         ds = xr.merge([ds, eff], combine_attrs="drop_conflicts")
@@ -624,8 +631,9 @@ def text_report(ds: xr.Dataset) -> str:
     target, variable = ds.attrs.get("target_measure", "plateau_mean"), ds.attrs.get("variable")
     lines = [f"Accuracy and cost: the cheapest setting reaching each {target} error "
              f"({MEASURES[target][1].format(v=variable)}, worst over t = "
-             f"{ds.attrs.get('output_times', '?')} and the headline plateaus); time = solver "
-             "wall time of the time loop, [whole job]"]
+             f"{ds.attrs.get('output_times', '?')} and the headline plateaus); time: "
+             f"solver {ds.attrs.get('cost_measure', 'wall_seconds').replace('_seconds', '')} "
+             "time of the time loop (the cheapest by it), wall (CPU)"]
     thresholds = ds["threshold"].values
     rows = []
     for scene in ds["scene"].values:
@@ -636,9 +644,9 @@ def text_report(ds: xr.Dataset) -> str:
             if not np.isfinite(n):
                 cells.append("not reached")
                 continue
-            cells.append(f"n={int(n)} a_rho={float(cell['cheapest_alpha_rho']):g} "
+            cells.append(f"n={int(n)} a_rho={float(cell['cheapest_alpha_rho']):g}: "
                          f"{_seconds(float(cell['cheapest_wall_seconds']))} "
-                         f"[{_seconds(float(cell['cheapest_job_wall_seconds']))}]")
+                         f"({_seconds(float(cell['cheapest_cpu_seconds']))})")
         rows.append((str(scene), cells))
     heads = [f"error <= {_pct(t)}" for t in thresholds]
     width = max(len(c) for c in heads + [c for _, cells in rows for c in cells]) + 3
@@ -658,9 +666,9 @@ def text_report(ds: xr.Dataset) -> str:
     fit_min = ds.attrs.get("fit_min_n_per_length", 0)
     measures = [str(m) for m in ds["measure"].values]
     lines.append(f"fitted convergence order q (error ~ n^-q, n >= {fit_min:g}) and cost "
-                 "exponent e (solver wall ~ n^e; job wall in brackets)")
+                 "exponent e (time ~ n^e: solver wall, solver CPU, whole job)")
     lines.append(f"{'scene':<13}{'a_rho':>6}" + "".join(f"{m:>14}" for m in measures)
-                 + f"{'e':>16}")
+                 + f"{'e wall':>10}{'e CPU':>7}{'e job':>7}")
     for scene in ds["scene"].values:
         for alpha in ds["alpha_rho"].values:
             point = ds.sel(scene=scene, alpha_rho=alpha)
@@ -668,16 +676,17 @@ def text_report(ds: xr.Dataset) -> str:
                 f"{float(point['convergence_order'].sel(measure=m)):>9.2f}"
                 f"±{float(point['convergence_order_stderr'].sel(measure=m)):<4.2f}"
                 for m in measures)
-            lines.append(f"{str(scene):<13}{float(alpha):>6g}{orders}"
-                         f"{float(point['cost_exponent_wall_seconds']):>8.2f} "
-                         f"[{float(point['cost_exponent_job_wall_seconds']):.2f}]")
+            lines.append(f"{str(scene):<13}{float(alpha):>6g}{orders}" + "".join(
+                f"{float(point[f'cost_exponent_{name}']):>{w}.2f}"
+                for name, w in (("wall_seconds", 8), ("cpu_seconds", 7),
+                                ("job_wall_seconds", 7))))
     if "effect_wall_seconds" in ds:
         lines.append("")
-        lines.append("cost of each effect (alpha_rho as configured; time ratio = solver wall "
-                     "with the effect off / all on; error change = off - on, > 0: the effect "
-                     "saves that error)")
-        lines.append(f"{'variant':<14}{'n':>6} {'off':<12}{'solver wall':>12}{'ratio':>7}"
-                     f"{'job wall':>10}  " + "".join(f"{'d ' + m:>15}" for m in measures))
+        lines.append("cost of each effect (alpha_rho as configured): solver wall and CPU "
+                     "time with the effect off, and their ratios to all on (< 1: the effect "
+                     "costs time); error change = off - on (> 0: the effect saves that error)")
+        lines.append(f"{'variant':<14}{'n':>6} {'off':<12}{'wall':>10}{'ratio':>7}{'CPU':>10}"
+                     f"{'ratio':>7}  " + "".join(f"{'d ' + m:>15}" for m in measures))
         for variant in ds["variant"].values:
             for n in ds["effect_n_per_length"].values:
                 for off in ds["off"].values:
@@ -685,7 +694,7 @@ def text_report(ds: xr.Dataset) -> str:
                     if not np.isfinite(float(e["effect_completed"])):
                         continue
                     head = (f"{str(variant):<14}{int(n):>6} {str(off):<12}"
-                            f"{_seconds(float(e['effect_wall_seconds'])):>12}")
+                            f"{_seconds(float(e['effect_wall_seconds'])):>10}")
                     if int(e["effect_completed"]) != 1:
                         lines.append(head + f"  unstable at t = {float(e['effect_failure_time']):.3g}"
                                      f" (step {int(e['effect_failure_step'])}): "
@@ -696,8 +705,8 @@ def text_report(ds: xr.Dataset) -> str:
                         if off != BASELINE else
                         f"{float(e['effect_error'].sel(measure=m)):>15.2e}" for m in measures)
                     lines.append(head + f"{float(e['effect_time_ratio']):>7.2f}"
-                                 f"{_seconds(float(e['effect_job_wall_seconds'])):>10}  "
-                                 + changes)
+                                 f"{_seconds(float(e['effect_cpu_seconds'])):>10}"
+                                 f"{float(e['effect_cpu_time_ratio']):>7.2f}  " + changes)
         lines.append(f"(rows off = {BASELINE}: the errors themselves)")
     lines.append("")
     lines.append(f"sum of the jobs' wall times (Snakemake benchmarks): "
@@ -734,10 +743,15 @@ def _plain_log_axes(ax, n_ticks=None) -> None:
         ax.xaxis.set_minor_locator(FixedLocator([]))
 
 
+COST_LABELS = {"wall_seconds": "solver wall time of the run (s, one core)",
+               "cpu_seconds": "solver CPU time of the run (s)",
+               "job_wall_seconds": "wall time of the whole job (s, start-up included)"}
+
+
 def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES) -> Path:
-    """Error against solver wall time, log-log: rows scenes, columns error measures; one
-    curve per alpha_rho with n_per_length at each point, the fitted order in the legend,
-    the Pareto front and (in the target measure's column) the thresholds with the cheapest
+    """Error against solver time, log-log: rows scenes, columns error measures; one curve
+    per alpha_rho with n_per_length at each point, the fitted order in the legend, the
+    Pareto front and (in the target measure's column) the thresholds with the cheapest
     setting that reaches each."""
     from .summary_figures import _pyplot, _save
     plt = _pyplot()
@@ -745,13 +759,22 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
     target = ds.attrs.get("target_measure", "plateau_mean")
     cost = ds.attrs.get("cost_measure", "wall_seconds")
     variable = ds.attrs.get("variable", "rho")
-    fig, axes = plt.subplots(len(scenes), len(measures), figsize=(5.4 * len(measures),
-                                                                  4.3 * len(scenes) + 1.0),
+    fig, axes = plt.subplots(len(scenes), len(measures), figsize=(5.0 * len(measures),
+                                                                  4.2 * len(scenes) + 1.0),
                              squeeze=False)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for r, scene in enumerate(scenes):
         for c, measure in enumerate(measures):
             ax = axes[r, c]
+            part = ds.sel(scene=scene, measure=measure)
+            on = part["pareto"].values == 1
+            t_all = np.broadcast_to(part[cost].values, on.shape)
+            e_all = part["error"].values
+            if on.any():
+                order = np.argsort(t_all[on])
+                ax.plot(t_all[on][order], e_all[on][order], "-", color="k", lw=7, alpha=0.13,
+                        zorder=0, label="Pareto front: nothing faster is as accurate")
+                ax.plot(t_all[on], e_all[on], "o", ms=9, mfc="none", mec="k", mew=0.8)
             for a, alpha in enumerate(alphas):
                 line = ds.sel(scene=scene, alpha_rho=alpha)
                 t = line[cost].values
@@ -761,123 +784,136 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
                     continue
                 q = float(line["convergence_order"].sel(measure=measure))
                 dq = float(line["convergence_order_stderr"].sel(measure=measure))
-                label = (f"alpha_rho {alpha:g}: order {q:.2f}" + (f" ± {dq:.2f}"
-                                                                 if np.isfinite(dq) else ""))
-                ax.loglog(t[ok], err[ok], "o-", color=colors[a % len(colors)], ms=4, lw=1.2,
-                          label=label)
+                label = f"alpha_rho {alpha:g}: order {q:.2f}" + (f" ± {dq:.2f}"
+                                                                if np.isfinite(dq) else "")
+                color = colors[a % len(colors)]
+                ax.loglog(t[ok], err[ok], "o-", color=color, ms=4, lw=1.3, label=label)
                 for x, y, n in zip(t[ok], err[ok], line["n_per_length"].values[ok]):
                     ax.annotate(f"{int(n)}", (x, y), textcoords="offset points",
-                                xytext=(3, 3), fontsize=6.5, color=colors[a % len(colors)])
-            part = ds.sel(scene=scene, measure=measure)
-            on = part["pareto"].values == 1
-            t_all = np.broadcast_to(part[cost].values, on.shape)
-            e_all = part["error"].values
-            if on.any():
-                order = np.argsort(t_all[on])
-                ax.plot(t_all[on][order], e_all[on][order], "-", color="k", lw=5, alpha=0.15,
-                        zorder=0, label="Pareto front (nothing faster is as accurate)")
-                ax.plot(t_all[on], e_all[on], "o", ms=9, mfc="none", mec="k", mew=0.8)
+                                xytext=(3, 3), fontsize=6.5, color=color)
             if measure == target:
-                for k, threshold in enumerate(ds["threshold"].values):
-                    ax.axhline(threshold, color="grey", ls="--", lw=0.8)
+                notes = []
+                for threshold in ds["threshold"].values:
+                    ax.axhline(threshold, color="0.35", ls="--", lw=0.9)
+                    ax.text(0.995, threshold, f"{100 * threshold:g}% ", fontsize=7.5,
+                            color="0.25", transform=ax.get_yaxis_transform(), ha="right",
+                            va="top")
                     cell = ds.sel(scene=scene, threshold=threshold)
                     x = float(cell[f"cheapest_{cost}"])
                     if np.isfinite(x):
-                        y = float(cell["cheapest_error"])
-                        ax.plot(x, y, "*", ms=15, color="gold", mec="k", zorder=5)
-                        text = (f"{100 * threshold:g}%: n={int(cell['cheapest_n_per_length'])}, "
-                                f"a_rho={float(cell['cheapest_alpha_rho']):g}, {x:.2g} s")
+                        ax.plot(x, float(cell["cheapest_error"]), "*", ms=16, color="gold",
+                                mec="k", zorder=5)
+                        notes.append(f"{100 * threshold:g}%: n = {int(cell['cheapest_n_per_length'])}"
+                                     f", alpha_rho {float(cell['cheapest_alpha_rho']):g}: "
+                                     f"{x:.2g} s")
                     else:
-                        text = f"{100 * threshold:g}%: not reached"
-                    ax.text(0.99, threshold, text, transform=ax.get_yaxis_transform(),
-                            ha="right", va="bottom", fontsize=7.5, color="0.25")
+                        notes.append(f"{100 * threshold:g}%: not reached")
+                low = 0.8 * float(np.min(ds["threshold"].values))
+                ax.set_ylim(bottom=min(ax.get_ylim()[0], low))
+                ax.text(0.98, 0.98, "cheapest (star) to reach\n" + "\n".join(notes),
+                        transform=ax.transAxes, ha="right", va="top", fontsize=7.5,
+                        bbox={"boxstyle": "round", "fc": "lightyellow", "ec": "0.6"})
             ax.grid(True, which="both", alpha=0.3)
             _plain_log_axes(ax)
-            ax.legend(fontsize=7, loc="lower left")
+            ax.legend(fontsize=6.5, loc="lower left" if measure == target else "best")
             if r == 0:
-                ax.set_title(f"{MEASURE_TITLES[measure]} of {variable}", fontsize=10)
+                ax.set_title(f"{MEASURE_TITLES[measure]} of "
+                             f"{'p' if measure == 'oscillation' else variable}", fontsize=10)
             if c == 0:
                 ax.set_ylabel(f"{_scene_title(ds, scene)}\nrelative error (non-dimensional)")
             if r == len(scenes) - 1:
-                ax.set_xlabel("solver wall time of the run (s, one core)")
+                ax.set_xlabel(COST_LABELS.get(cost, cost))
     fig.suptitle(
-        "Work-precision: error against wall time; numbers at the points: particles per unit "
-        "length n; order q: error ~ n^-q\nplateau errors: worst over the output times and "
-        "the plateaus beside interfaces; dashed: the thresholds, star: the cheapest setting "
-        "reaching each", fontsize=10)
+        "Work-precision: error against time (log-log); numbers at the points: particles per "
+        "unit length n; order q: error ~ n^-q\nplateau errors: worst over the output times and "
+        "the plateaus beside interfaces; dashed: the error thresholds; the star: the cheapest "
+        "setting that reaches one", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return _save(fig, path)
 
 
 def cost_figure(ds: xr.Dataset, path) -> Path:
-    """Wall time (solver and job) and throughput against n_per_length, with fitted exponents."""
+    """Solver wall and CPU time, job wall time and throughput against n_per_length, with the
+    fitted exponents."""
     from .summary_figures import _pyplot, _save
     plt = _pyplot()
-    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(16, 5.4))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 10))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     styles = ["-", "--", ":", "-."]
     n = ds["n_per_length"].values.astype(float)
     fit_min = ds.attrs.get("fit_min_n_per_length", 0)
+    panels = (("wall_seconds", "solver time loop, wall time"),
+              ("cpu_seconds", "solver time loop, CPU time"),
+              ("job_wall_seconds", "whole job, start-up included (Snakemake benchmark)"))
+    for ax, (name, title) in zip(axes.flat, panels):
+        for s, scene in enumerate(ds["scene"].values):
+            for a, alpha in enumerate(ds["alpha_rho"].values):
+                line = ds.sel(scene=scene, alpha_rho=alpha)
+                ok = line["completed"].values == 1
+                e = float(line[f"cost_exponent_{name}"])
+                ax.loglog(n[ok], line[name].values[ok], "o" + styles[a % len(styles)],
+                          color=colors[s % len(colors)], ms=4,
+                          label=f"{scene}, alpha_rho {alpha:g}: exponent {e:.2f}")
+        t = ds[name].values
+        if np.isfinite(t[..., -1]).any():
+            ax.loglog(n, np.nanmedian(t[..., -1]) * (n / n[-1]) ** 2, color="grey", lw=4,
+                      alpha=0.35, label="slope 2 (N particles x N steps)")
+        ax.set_title(f"{title}\nexponent fitted over n >= {fit_min:g}", fontsize=10)
+        ax.set_ylabel("time (s)")
+    right = axes[1, 1]
     for s, scene in enumerate(ds["scene"].values):
         for a, alpha in enumerate(ds["alpha_rho"].values):
             line = ds.sel(scene=scene, alpha_rho=alpha)
             ok = line["completed"].values == 1
-            color, style = colors[s % len(colors)], styles[a % len(styles)]
-            e = float(line["cost_exponent_wall_seconds"])
-            ej = float(line["cost_exponent_job_wall_seconds"])
-            left.loglog(n[ok], line["wall_seconds"].values[ok], "o" + style, color=color, ms=4,
-                        label=f"{scene}, a_rho {alpha:g}: exponent {e:.2f}")
-            middle.loglog(n[ok], line["job_wall_seconds"].values[ok], "s" + style, color=color,
-                          ms=4, label=f"{scene}, a_rho {alpha:g}: exponent {ej:.2f}")
-            right.semilogx(n[ok], line["particle_steps_per_second"].values[ok] / 1e6,
-                           "o" + style, color=color, ms=4, label=f"{scene}, a_rho {alpha:g}")
-    t = ds["wall_seconds"].values
-    if np.isfinite(t).any():
-        top = np.nanmax(t[..., -1]) if np.isfinite(t[..., -1]).any() else np.nanmax(t)
-        left.loglog(n, top * (n / n[-1]) ** 2, color="grey", lw=3, alpha=0.35,
-                    label="slope 2 (N particles x N steps)")
-    for ax, title in ((left, f"solver time loop (exponent fitted over n >= {fit_min:g})"),
-                      (middle, "whole job, start-up included (Snakemake benchmark)")):
-        ax.set_title(title, fontsize=10)
-        ax.set_ylabel("wall time (s)")
-    right.set_title("throughput of the solver", fontsize=10)
-    right.set_ylabel("million particle-steps per second")
+            rate = line["n_particles"] * line["n_steps"] / line["cpu_seconds"]
+            right.semilogx(n[ok], rate.values[ok] / 1e6, "o" + styles[a % len(styles)],
+                           color=colors[s % len(colors)], ms=4,
+                           label=f"{scene}, alpha_rho {alpha:g}")
+    right.set_title("throughput of the solver: particle-steps per CPU second", fontsize=10)
+    right.set_ylabel("million particle-steps per CPU second")
     right.set_ylim(bottom=0)
-    for ax in (left, middle, right):
+    for ax in axes.flat:
         ax.set_xlabel("particles per unit length n_per_length")
         ax.grid(True, which="both", alpha=0.3)
         _plain_log_axes(ax, n)
         ax.legend(fontsize=6.5)
     fig.suptitle("Cost against resolution at a fixed end time (dt follows h through the CFL "
-                 "factor); one core per job, shared machine: compare ratios", fontsize=10)
-    fig.tight_layout()
+                 "factor), one core per run\nwall time includes waiting for a core on a "
+                 "shared machine; CPU time does not", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
     return _save(fig, path)
 
 
 def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max", "l1",
                                                    "oscillation")) -> Path:
-    """Per variant: solver time with each effect off relative to all on, and the errors."""
+    """Per variant: solver CPU time with each effect off relative to all on (wall time
+    marked), and the errors."""
     from .summary_figures import UNSTABLE_COLOR, _pyplot, _save
     plt = _pyplot()
     variants = list(ds["variant"].values)
     offs = list(ds["off"].values)
     ns = list(ds["effect_n_per_length"].values)
-    fig, axes = plt.subplots(len(variants), 2, figsize=(13, 4.2 * len(variants) + 0.8),
+    fig, axes = plt.subplots(len(variants), 2, figsize=(14, 4.6 * len(variants) + 1.2),
                              squeeze=False)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     width = 0.8 / len(ns)
+    labels = ["all on" if o == BASELINE else f"{o} off" for o in offs]
     for r, variant in enumerate(variants):
         left, right = axes[r]
         for k, n in enumerate(ns):
             part = ds.sel(variant=variant, effect_n_per_length=n)
-            ratio = part["effect_time_ratio"].values
+            cpu = part["effect_cpu_time_ratio"].values
+            wall = part["effect_time_ratio"].values
             done = part["effect_completed"].values == 1
             x = np.arange(len(offs)) + (k - (len(ns) - 1) / 2) * width
-            left.bar(x[done], ratio[done], width * 0.95, color=colors[k % len(colors)],
-                     label=f"n = {int(n)}")
-            for xi, w, ok, r_ in zip(x, part["effect_wall_seconds"].values, done, ratio):
+            left.bar(x[done], cpu[done], width * 0.95, color=colors[k % len(colors)],
+                     label=f"n = {int(n)}: CPU time")
+            left.plot(x[done], wall[done], "_", color="k", ms=18, mew=2,
+                      label="wall time" if k == 0 else None)
+            for xi, seconds, ok, height in zip(x, part["effect_cpu_seconds"].values, done, cpu):
                 if ok:
-                    left.text(xi, r_, f"{w:.2g} s", ha="center", va="bottom", fontsize=7)
+                    left.text(xi, height, f"{seconds:.2g} s", ha="center", va="bottom",
+                              fontsize=7)
             for xi, ok, off in zip(x, done, offs):
                 if not ok and np.isfinite(float(part["effect_completed"].sel(off=off))):
                     e = part.sel(off=off)
@@ -887,28 +923,32 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
                               f"{int(e['effect_failure_step'])} (t = "
                               f"{float(e['effect_failure_time']):.2g})", ha="center",
                               va="center", fontsize=7, color=UNSTABLE_COLOR, rotation=90)
+            markers = "os^D"
             for m, measure in enumerate(measures):
                 err = part["effect_error"].sel(measure=measure).values
                 xm = np.arange(len(offs)) + (m - (len(measures) - 1) / 2) * (0.8 / len(measures))
                 ok = done & np.isfinite(err) & (err > 0)
-                right.semilogy(xm[ok], err[ok], "os^D"[k % 4], color=colors[m % len(colors)],
-                               ms=6, mfc="none" if k else colors[m % len(colors)],
-                               ls="none", label=f"{MEASURE_TITLES[measure]}, n = {int(n)}")
+                right.semilogy(xm[ok], err[ok], markers[k % len(markers)],
+                               color=colors[m % len(colors)], ms=7,
+                               mfc=colors[m % len(colors)] if k == 0 else "none", ls="none",
+                               label=f"{MEASURE_TITLES[measure]}, n = {int(n)}")
         left.axhline(1.0, color="k", lw=0.8)
         for ax in (left, right):
             ax.set_xticks(range(len(offs)))
-            ax.set_xticklabels(["all on" if o == BASELINE else f"{o} off" for o in offs])
+            ax.set_xticklabels(labels)
             ax.grid(True, axis="y", which="both", alpha=0.3)
         left.set_ylabel(f"{variant}\nsolver time / time with all on")
-        left.legend(fontsize=8)
+        left.legend(fontsize=7.5, loc="upper right")
         right.set_ylabel("relative error (non-dimensional)")
-        right.legend(fontsize=6.5, ncol=2)
+        right.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.08),
+                     frameon=False)
         if r == 0:
-            left.set_title("time (number: solver wall time)", fontsize=10)
-            right.set_title(f"errors of {ds.attrs.get('variable', 'rho')} (filled: first "
-                            "resolution; hollow: second)", fontsize=10)
+            left.set_title("time (bars: CPU time of the time loop, number: its seconds; "
+                           "dash: wall time)", fontsize=9.5)
+            right.set_title(f"errors of {ds.attrs.get('variable', 'rho')} (oscillation: of p)",
+                            fontsize=10)
     fig.suptitle("Cost of each effect: each switched off in turn (red hatching: the run became "
-                 "unstable; its time is that of the steps it took)", fontsize=10)
+                 "unstable; it stopped there)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     return _save(fig, path)
 
@@ -938,6 +978,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--variable", default="rho", choices=["rho", "u", "p"])
     p.add_argument("--target", default="plateau_mean", choices=list(MEASURES))
     p.add_argument("--fit-min-n", type=float, default=0.0)
+    p.add_argument("--cost", default="wall_seconds",
+                   choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
+                   help="the time of the work-precision axis, fronts and cheapest settings")
     p.add_argument("--margin-h", type=float, default=4.0)
     p.add_argument("--reference-cells", type=int)
     p.add_argument("--out", type=Path, required=True, help="accuracy_cost.nc")
@@ -958,6 +1001,7 @@ def main(argv: list[str] | None = None) -> int:
         effects = pd.read_csv(args.effects, sep="\t") if args.effects else None
         ds, tidy = build(cases, effects, thresholds=args.thresholds,
                          variable=args.variable, target=args.target, fit_min_n=args.fit_min_n,
+                         cost=args.cost,
                          margin_h=args.margin_h, reference_cells=args.reference_cells)
         write_summary(ds, args.out)
         if args.csv:

@@ -102,6 +102,7 @@ def synthetic_curves() -> xr.Dataset:
     ds = xr.Dataset(
         {"error": (("scene", "alpha_rho", "n_per_length", "measure"), err),
          "wall_seconds": (("scene", "alpha_rho", "n_per_length"), wall),
+         "cpu_seconds": (("scene", "alpha_rho", "n_per_length"), 0.9 * wall),
          "job_wall_seconds": (("scene", "alpha_rho", "n_per_length"), wall + 2.0),
          "completed": (("scene", "alpha_rho", "n_per_length"), np.ones((2, 2, 4)))},
         coords={"scene": scenes, "alpha_rho": alphas, "n_per_length": n,
@@ -131,7 +132,7 @@ def test_analysis_fits_fronts_and_cheapest_table():
     assert front.sel(alpha_rho=0.4).values.tolist() == [0, 1, 1, 1]
     text = ac.text_report(ac.finish(ds, "rho", "plateau_mean", 4.0))
     line = next(row for row in text.splitlines() if row.startswith("A "))
-    assert "n=100 a_rho=0 0.01 s [2.01 s]" in line and "n=200 a_rho=0.4 0.044 s" in line
+    assert "n=100 a_rho=0: 0.01 s (0.009 s)" in line and "n=200 a_rho=0.4: 0.044 s" in line
     assert line.rstrip().endswith("not reached")
 
 
