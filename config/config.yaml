@@ -87,7 +87,8 @@ accuracy:
       layout: [sandwich, bilayer, homogeneous]   # one material pair per layout
       Ca_ratio: [0.25]
       alpha_rho: [0.0, 0.2, 0.4]
-      n_per_length: [100, 200, 400, 800, 1600, 3200, 6400]
+      # 6400 adds ~450 s of CPU time (9 runs of ~50 s) and one more point per curve
+      n_per_length: [100, 200, 400, 800, 1600, 3200]
   variable: rho               # errors of rho (or p, u)
   target: plateau_mean        # the error of the cheapest-setting table
   thresholds: [0.01, 0.005, 0.001]
