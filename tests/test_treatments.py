@@ -105,3 +105,38 @@ def test_volume_form_removes_the_bias_and_keeps_interfaces_clean():
     for where, t, quantity in [(near_alpha_beta, 0.2, "p"), (near_gamma_alpha, 0.1, "rho")]:
         assert (contact_spread(volume, t, where, quantity)
                 <= contact_spread(paper, t, where, quantity))
+
+
+def test_treatments_study_reduces_a_summary_per_case(tmp_path):
+    """The comparison of `snakemake treatments` on two tiny real runs: one row per case,
+    finite measures, the volume form's plateau below the paper's, the headline rows."""
+    import pandas as pd
+    from sphshock import study as st
+    from sphshock import summary as sm
+    from sphshock import treatments as tr
+    from sphshock.io import run_dataset, write_netcdf
+    from sphshock.solver import run
+
+    config = {"layouts": {"sandwich": {"scene": "zisis2013"}}, "t_end": 0.2,
+              "output_times": [0.1, 0.2], "time_step": {"cfl": 0.1},
+              "treatments": {"grids": [{"name": "t", "layout": ["sandwich"], "Ca_ratio": [0.25],
+                                        "mass_flux_form": ["paper", "volume"],
+                                        "alpha_rho": [0.4], "n_per_length": [200]}]}}
+    study = tr.treatments_study(config)
+    rows = []
+    for case in study.cases:
+        path = tmp_path / case.run_path
+        write_netcdf(run_dataset(run(study.scene(case), progress=False)), path)
+        rows.append({**case.params(), "run": str(path), "benchmark": ""})
+    ds, _ = sm.build_summary(pd.DataFrame(rows), log=lambda line: None)
+    measures = tr.case_measures(ds).set_index("mass_flux_form")
+    assert len(measures) == 2 and (measures["completed"] == 1).all()
+    for name in tr.MEASURES:
+        assert np.isfinite(measures[name]).all(), name
+    assert measures.loc["volume", "plateau_rho_error"] < measures.loc["paper", "plateau_rho_error"]
+    head = tr.headline(rows[1]["run"], margins=(4.0,))
+    where = [row["where"] for row in head]
+    assert where[0] == "t=0.1 first plateau" and len(where) == 3
+    assert abs(head[0]["exact_rho"] - 1.6404) < 1e-3 and head[0]["rho_bias"] < 0
+    with pytest.raises(st.StudyError, match="treatments.grids"):
+        tr.treatments_study({**config, "treatments": {}})
