@@ -99,6 +99,7 @@ accuracy:
     layout: sandwich
     n_per_length: [400, 1600]
     alpha_rho: 0.4
+    repeats: 3                # each timed 3 times, the fastest kept (short runs time noisily)
     switches: [variable_h, viscosity, mass_flux]
     variants:                 # scene overrides per variant
       paper_impact: {}        # u = 1: without viscosity the particles cross within steps

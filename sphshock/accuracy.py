@@ -198,6 +198,9 @@ class AccuracyStudy(Study):
         return " ".join(shlex.quote(arg) for key, value in self.effect_overrides(effect).items()
                         for arg in ("--set", f"{key}={yaml_value(value)}"))
 
+    def effect_repeats(self) -> int:
+        return int((self.block.get("effects") or {}).get("repeats", 1))
+
     def effect_scene_source(self) -> str:
         return self.scene_source(self.block["effects"]["layout"])
 
@@ -464,6 +467,7 @@ def effect_records(effects: pd.DataFrame, variable: str = "rho", margin_h: float
         record["failure_step"] = float(ds.attrs.get("failure_step", np.nan))
         record.update(benchmark_record(row.get("benchmark", "")))
         record["effects_used"] = str(ds.attrs.get("effects_used", ""))
+        record["timing_repeats"] = int(ds.attrs.get("timing_repeats", 1))
         errs = {m: np.nan for m in MEASURES}
         if record["completed"] == 1:
             try:
@@ -497,6 +501,8 @@ EFFECT_COLUMNS = {
     "failure_step": ("step at which the run became unstable (NaN: it completed)", "1"),
     "failure_criterion": ("stability criterion that failed (empty: it completed)", ""),
     "effects_used": ("effects the kernel computed", ""),
+    "timing_repeats": ("runs made; the one kept (its times here) had the smallest solver CPU "
+                       "time (the job's benchmark covers them all)", "1"),
     "wall_seconds": COST_VARIABLES["wall_seconds"],
     "cpu_seconds": COST_VARIABLES["cpu_seconds"],
     "job_wall_seconds": COST_VARIABLES["job_wall_seconds"],
@@ -541,6 +547,38 @@ def effects_dataset(records: pd.DataFrame) -> xr.Dataset:
     order = [BASELINE, *[s for s in SWITCHES if s in ds["off"].values]]
     order += [s for s in ds["off"].values if s not in order]
     return ds.sel(off=order)
+
+
+def keep_fastest(runs, out) -> Path:
+    """Of several runs of one scene, keep the one with the smallest solver CPU time as `out`
+    (its attributes say how many were made and every run's times); delete the others.
+
+    The effect study times each run several times: on a shared machine one timing of a
+    short run can be off by a factor of two.
+    """
+    from .io import write_netcdf
+    runs = [Path(r) for r in runs]
+    if not runs:
+        raise ValueError("no runs given")
+    times = []
+    for run in runs:
+        with xr.open_dataset(run, engine="netcdf4") as ds:
+            times.append((float(ds.attrs.get("cpu_seconds", np.inf)),
+                          float(ds.attrs.get("wall_seconds", np.inf))))
+    best = min(range(len(runs)), key=lambda k: times[k][0])
+    with xr.open_dataset(runs[best], engine="netcdf4") as ds:
+        ds.load()
+    ds.attrs.update(
+        timing_repeats=len(runs),
+        timing_note=f"the fastest (by solver CPU time) of {len(runs)} runs; CPU s: "
+                    + ", ".join(f"{c:.4g}" for c, _ in times) + "; wall s: "
+                    + ", ".join(f"{w:.4g}" for _, w in times))
+    for var in ds.variables.values():
+        var.encoding = {}
+    write_netcdf(ds, out)
+    for run in runs:
+        run.unlink(missing_ok=True)
+    return Path(out)
 
 
 # --- the summary --------------------------------------------------------------------------------
@@ -947,8 +985,11 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
                            "dash: wall time)", fontsize=9.5)
             right.set_title(f"errors of {ds.attrs.get('variable', 'rho')} (oscillation: of p)",
                             fontsize=10)
+    repeats = int(np.nanmax(ds["effect_timing_repeats"].values)) \
+        if "effect_timing_repeats" in ds else 1
     fig.suptitle("Cost of each effect: each switched off in turn (red hatching: the run became "
-                 "unstable; it stopped there)", fontsize=10)
+                 "unstable; it stopped there)" + (f"; times: the fastest of {repeats} runs"
+                                                  if repeats > 1 else ""), fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     return _save(fig, path)
 
@@ -993,7 +1034,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--effects", type=Path)
     p = sub.add_parser("table", help="print the text table of accuracy_cost.nc")
     p.add_argument("summary", type=Path)
+    p = sub.add_parser("keep-fastest", help="of repeated runs keep the fastest (solver CPU)")
+    p.add_argument("runs", type=Path, nargs="+")
+    p.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
+
+    if args.command == "keep-fastest":
+        print(f"sphshock accuracy: kept {keep_fastest(args.runs, args.out)}", file=sys.stderr)
+        return 0
 
     if args.command == "summarize":
         from .summary import read_case_table, write_csv, write_summary

@@ -279,3 +279,19 @@ def test_accuracy_target_has_the_jobs_its_block_implies(tmp_path):
     for rule in ("accuracy_case_table", "accuracy_effect_table", "accuracy_summary",
                  "accuracy_figures", "accuracy_cost"):
         assert counts[rule] == 1
+
+
+def test_keep_fastest_keeps_the_run_with_the_least_cpu_time(tmp_path):
+    runs = []
+    for k, cpu in enumerate([0.30, 0.12, 0.25]):
+        ds = xr.Dataset({"x": ("particle", np.arange(3.0) + k)},
+                        attrs={"cpu_seconds": cpu, "wall_seconds": 2 * cpu, "completed": 1})
+        ds.to_netcdf(tmp_path / f"{k}.nc", engine="netcdf4")
+        runs.append(tmp_path / f"{k}.nc")
+    out = ac.keep_fastest(runs, tmp_path / "kept.nc")
+    with xr.open_dataset(out, engine="netcdf4") as kept:
+        kept.load()
+    assert kept["x"].values.tolist() == [1.0, 2.0, 3.0]
+    assert kept.attrs["cpu_seconds"] == 0.12 and kept.attrs["timing_repeats"] == 3
+    assert "0.3, 0.12, 0.25" in kept.attrs["timing_note"]
+    assert not any(run.exists() for run in runs)

@@ -62,6 +62,7 @@ if ACCURACY is not None:
             scene=lambda wildcards: shlex.quote(ACCURACY.effect_scene_source()),
             sets=lambda wildcards: ACCURACY.effect_shell_arguments(
                 ACCURACY.effect_from_wildcards(wildcards)),
+            repeats=ACCURACY.effect_repeats(),
         log:
             effect_path_pattern(EFFECTS_LOG_DIR, ".log"),
         benchmark:
@@ -78,8 +79,12 @@ if ACCURACY is not None:
             runtime=lambda wildcards: STUDY.runtime_minutes(
                 ACCURACY.effect_base_case(int(wildcards.n_per_length))),
         shell:
-            "NUMBA_NUM_THREADS=1 sphshock run {params.scene} --out {output} "
-            "--accept-unstable {params.sets} > {log} 2>&1"
+            # timed `repeats` times; the run with the smallest solver CPU time is kept
+            "rm -rf {output}.runs && mkdir -p {output}.runs && : > {log} && "
+            "for k in $(seq {params.repeats}); do NUMBA_NUM_THREADS=1 sphshock run "
+            "{params.scene} --out {output}.runs/$k.nc --accept-unstable {params.sets} "
+            ">> {log} 2>&1; done && python -m sphshock.accuracy keep-fastest "
+            "{output}.runs/*.nc --out {output} >> {log} 2>&1 && rm -rf {output}.runs"
 
     rule accuracy_summary:
         """Runs, benchmarks, error tables -> results/accuracy_cost.nc and the text table."""

@@ -225,6 +225,11 @@ properties:
             uniqueItems: true
             items: {type: integer, minimum: 1}
           alpha_rho: {type: number, minimum: 0}
+          repeats:
+            description: runs per effect case; the one with the smallest solver CPU time is kept
+            type: integer
+            minimum: 1
+            default: 1
           switches:
             type: array
             minItems: 1
