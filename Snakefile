@@ -12,6 +12,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/summarize.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/stability.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/treatments.smk"
 

@@ -117,9 +117,9 @@ stability:
   grids:
     - name: stability-map
       layout: [bilayer, sandwich]
-      Ca_ratio: [0.0001, 0.01, 1.0, 100.0]
+      Ca_ratio: [0.0001, 1.0, 100.0]   # stiff (c = 100), equal, soft (c = 0.1) inner layer
       density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
-      alpha_rho: [0.0, 0.2, 0.4, 0.8]
+      alpha_rho: [0.0, 0.4, 0.8]
       n_per_length: [100]
     - name: stability-resolution
       layout: [bilayer, sandwich]

@@ -1,0 +1,365 @@
+"""The stability map: where the scheme stays stable, and the largest density ratio it handles.
+
+The study is the ``stability:`` block of the workflow config (``snakemake -j2 stability_map``,
+not part of the default sweep): its ``grids`` are expanded exactly like the study's
+(`sphshock.study.Study`, with the config's ``t_end``, ``output_times`` and time step), so each
+case is an ordinary run under ``results/runs/`` made by the ``simulate`` rule, and the
+summary (`sphshock.summary`) gathers each run's status and error table. This module reads
+that summary and
+
+- **classifies each case** (`classify`):
+  ``unstable``   the run was stopped by the stability guard (its criterion and time kept);
+  ``inaccurate`` it completed, but the worst plateau error ``measure`` over the output times
+                 and the headline plateaus (`sphshock.summary_figures.worst_over_table`: the
+                 disturbed plateaus beside a material interface with at least 5 particles in
+                 their interior) is above ``threshold``;
+  ``stable``     it completed within the threshold;
+  ``unmeasured`` it completed, but no headline plateau kept 5 particles to measure (thin
+                 plateaus at a coarse resolution) or the error table failed; counted stable
+                 and, for want of a measure, accurate;
+- **reads off the limiting density ratio** (`limits`): for each layout, resolution, alpha_rho
+  and Ca ratio, and for each order (the inner layer beta lighter than alpha, density ratio
+  below 1, or heavier), the largest contrast D = max(d, 1/d) of the grid such that the case
+  of every contrast up to D of that order completed (``stable_up_to``; ``accurate_up_to``
+  also asks that none be inaccurate), and the first contrast beyond it that does not;
+- **draws the map** (`stability_map_figure`): one panel per layout and alpha_rho, density
+  ratio across, Ca ratio (and the Ca ratios run at further resolutions) down.
+
+The answer to the paper's open question is `answer_lines`: per alpha_rho the largest density
+ratio of each order that is stable on every layout and resolution of the grid at equal
+stiffness (Ca ratio 1), and the same over all Ca ratios. Run as
+``python -m sphshock.stability map SUMMARY.nc ...`` (see ``--help``). Figures are drawn
+with matplotlib (Agg), imported only there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from .study import AXES, Study, density_ratio
+
+STABILITY_DIR = "results/stability"
+# the axes the map is drawn over; any other case axis (e.g. an interface treatment) names
+# its own panels
+_MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
+CATEGORIES = ("stable", "inaccurate", "unstable", "unmeasured")
+COLORS = {"stable": "#27ae60", "inaccurate": "#f39c12", "unstable": "#c0392b",
+          "unmeasured": "#95a5a6", "not run": "#ececec"}
+ORDERS = {"lighter": "beta lighter than alpha (density ratio 1:D)",
+          "heavier": "beta heavier than alpha (density ratio D:1)"}
+
+
+# --- the study --------------------------------------------------------------------------
+
+def stability_config(config: dict) -> dict:
+    """The workflow config with the stability block's grids in place of the study's."""
+    block = config.get("stability")
+    if not block:
+        raise ValueError("the config has no stability: block")
+    return {**config, "grids": block["grids"]}
+
+
+def stability_study(config: dict, workdir: str | Path = ".") -> Study:
+    """The stability map's cases, as a `Study` (runs at the study's own paths)."""
+    return Study(stability_config(config), workdir)
+
+
+# --- classification -----------------------------------------------------------------------
+
+def classify(ds: xr.Dataset, measure: str = "p_mean_rel_error",
+             threshold: float = 0.1) -> pd.DataFrame:
+    """One row per case of a summary: its axes, density ratio, status, error and category."""
+    from .summary_figures import worst_over_table
+    names = [n for n in ("completed", "failure_time", "failure_criterion", "t_reached",
+                         "errors_status") if n in ds]
+    frame = ds[names].to_dataframe().reset_index()
+    frame = frame[np.isfinite(frame["completed"].astype(float))].copy()
+    frame = frame[[*AXES, *names]]
+    if measure in ds:
+        worst = worst_over_table(ds, measure).to_dataframe(name="error").reset_index()
+        frame = frame.merge(worst[[*AXES, "error"]], on=list(AXES), how="left")
+    else:
+        frame["error"] = np.nan
+    frame["density_ratio"] = [density_ratio(c, z) for c, z in
+                              zip(frame["Ca_ratio"], frame["impedance_ratio"])]
+    status = frame.get("errors_status", pd.Series("ok", index=frame.index)).astype(str)
+
+    def category(row, ok):
+        if row["completed"] != 1:
+            return "unstable"
+        if ok != "ok" or not np.isfinite(row["error"]):
+            return "unmeasured"
+        return "inaccurate" if row["error"] > threshold else "stable"
+
+    frame["category"] = [category(row, ok) for (_, row), ok in zip(frame.iterrows(), status)]
+    frame.attrs.update(measure=measure, threshold=threshold)
+    return frame.sort_values([*AXES]).reset_index(drop=True)
+
+
+# --- the limiting density ratio -------------------------------------------------------------
+
+def _order(d: float) -> str | None:
+    return None if math.isclose(d, 1.0) else ("lighter" if d < 1 else "heavier")
+
+
+def limits(table: pd.DataFrame) -> pd.DataFrame:
+    """Per layout, n_per_length, alpha_rho, Ca ratio and order: how far the contrast goes.
+
+    Columns ``stable_up_to`` (the largest contrast D such that every contrast of the grid up
+    to D completed; 1 when only equal densities do; NaN when not even those, or not run),
+    ``unstable_at`` (the first contrast beyond it that did not complete; NaN: none did not),
+    ``accurate_up_to`` and ``inaccurate_at`` (the same, asking also that the error stay
+    within the threshold; an unmeasured case counts as accurate).
+    """
+    rows = []
+    # every case axis except the impedance ratio, which the density ratio replaces here
+    keys = ["layout", "n_per_length", *[a for a in AXES if a not in _MAIN_AXES], "alpha_rho",
+            "Ca_ratio"]
+    for key, group in table.groupby(keys, sort=True):
+        equal = group[np.isclose(group["density_ratio"], 1.0)]
+        for order in ORDERS:
+            same = group[[_order(d) == order for d in group["density_ratio"]]]
+            if same.empty:
+                continue
+            contrast = np.maximum(same["density_ratio"], 1.0 / same["density_ratio"])
+            same = same.assign(contrast=contrast).sort_values("contrast")
+            record = dict(zip(keys, key), order=order)
+            equal_category = equal["category"].iloc[0] if not equal.empty else None
+            for name, bad in (("stable", ("unstable",)), ("accurate", ("unstable", "inaccurate"))):
+                if equal_category in bad:         # not even equal densities
+                    reach, first_bad = np.nan, 1.0
+                else:
+                    reach, first_bad = 1.0, np.nan
+                    for contrast, category in zip(same["contrast"], same["category"]):
+                        if category in bad:
+                            first_bad = contrast
+                            break
+                        reach = contrast
+                record[f"{name}_up_to"] = reach
+                record[f"{'un' if name == 'stable' else 'in'}{name}_at"] = first_bad
+            record["largest_in_grid"] = float(same["contrast"].max())
+            rows.append(record)
+    return pd.DataFrame(rows)
+
+
+def _ratio(order: str, contrast: float) -> str:
+    if not np.isfinite(contrast):
+        return "none"
+    text = f"{contrast:g}"
+    return f"1:{text}" if order == "lighter" else f"{text}:1"
+
+
+def combined_limits(lim: pd.DataFrame, Ca_ratios=None) -> pd.DataFrame:
+    """Per alpha_rho and order: the smallest reach over layouts, resolutions and the given
+    Ca ratios (all when None), i.e. what holds for every one of them; with the first failing
+    contrast of that weakest case."""
+    sel = lim if Ca_ratios is None else lim[lim["Ca_ratio"].isin(list(Ca_ratios))]
+    rows = []
+    for (alpha, order), group in sel.groupby(["alpha_rho", "order"], sort=True):
+        record = {"alpha_rho": alpha, "order": order}
+        for name, fail in (("stable", "unstable"), ("accurate", "inaccurate")):
+            reach = group[f"{name}_up_to"].fillna(0.0)
+            weakest = group.loc[reach.idxmin()]
+            record[f"{name}_up_to"] = weakest[f"{name}_up_to"]
+            record[f"{fail}_at"] = weakest[f"{fail}_at"]
+            record[f"{name}_weakest"] = (f"{weakest['layout']}, n {int(weakest['n_per_length'])}, "
+                                         f"Ca ratio {weakest['Ca_ratio']:g}")
+        record["largest_in_grid"] = group["largest_in_grid"].min()
+        rows.append(record)
+    return pd.DataFrame(rows)
+
+
+def _reach(order, up_to, fail_at, largest) -> str:
+    if not np.isfinite(up_to):
+        return "not even 1:1"
+    if not np.isfinite(fail_at):
+        return f"{_ratio(order, up_to)} (the largest in the grid)"
+    return f"{_ratio(order, up_to)} ({_ratio(order, fail_at)} fails)"
+
+
+def answer_lines(lim: pd.DataFrame) -> list[str]:
+    """The one-line answers: per alpha_rho, the largest density ratio of each order (per value
+    of any further case axis that varies, e.g. the interface treatment)."""
+    extra = [a for a in AXES if a not in _MAIN_AXES and a in lim and lim[a].nunique() > 1]
+    if extra:
+        lines = []
+        for values, part in lim.groupby(extra, sort=True):
+            values = values if isinstance(values, tuple) else (values,)
+            lines.append(", ".join(f"{a} = {v}" for a, v in zip(extra, values)) + ":")
+            lines += answer_lines(part.drop(columns=extra))
+        return lines
+    lines = []
+    for label, cas in (("equal stiffness (Ca ratio 1)", [1.0]), ("every Ca ratio of the grid",
+                                                                  None)):
+        sel = lim if cas is None else lim[lim["Ca_ratio"].isin(cas)]
+        if sel.empty:
+            continue
+        layouts = ", ".join(sorted(sel["layout"].unique()))
+        ns = ", ".join(str(int(n)) for n in sorted(sel["n_per_length"].unique()))
+        cas_text = ", ".join(f"{c:g}" for c in sorted(sel["Ca_ratio"].unique()))
+        lines.append(f"Largest density ratio that stays stable, {label} (layouts {layouts}; "
+                     f"n_per_length {ns}; Ca ratios {cas_text}):")
+        comb = combined_limits(lim, cas)
+        for alpha, group in comb.groupby("alpha_rho", sort=True):
+            parts = []
+            group = group.sort_values("order", key=lambda o: o.map(list(ORDERS).index))
+            for _, row in group.iterrows():
+                parts.append(f"{'light layer' if row['order'] == 'lighter' else 'heavy layer'} "
+                             + _reach(row["order"], row["stable_up_to"], row["unstable_at"],
+                                      row["largest_in_grid"]))
+            lines.append(f"  alpha_rho = {alpha:g}: " + "; ".join(parts))
+    return lines
+
+
+def limits_text(table: pd.DataFrame, lim: pd.DataFrame) -> str:
+    """The answer, then the counts per category and the reach per Ca ratio."""
+    measure, threshold = table.attrs.get("measure", "?"), table.attrs.get("threshold", np.nan)
+    counts = table["category"].value_counts()
+    lines = answer_lines(lim)
+    lines += ["", f"{len(table)} cases: " + ", ".join(f"{counts.get(c, 0)} {c}"
+                                                      for c in CATEGORIES),
+              f"inaccurate: completed, but the worst {measure} over the output times and the "
+              f"headline plateaus is above {threshold:g}", "",
+              "Per layout, resolution, alpha_rho and Ca ratio (stable up to / accurate up to):"]
+    for _, row in lim.iterrows():
+        lines.append(
+            f"  {row['layout']:<9} n {int(row['n_per_length']):>4}  alpha_rho {row['alpha_rho']:<4g}"
+            f" Ca ratio {row['Ca_ratio']:<7g} {row['order']:<8} stable "
+            f"{_reach(row['order'], row['stable_up_to'], row['unstable_at'], row['largest_in_grid'])}"
+            f"; accurate {_reach(row['order'], row['accurate_up_to'], row['inaccurate_at'], row['largest_in_grid'])}")
+    unstable = table[table["category"] == "unstable"]
+    if not unstable.empty:
+        kinds = unstable["failure_criterion"].str.replace(r"[-+]?\d[\d.e+-]*", "X",
+                                                          regex=True)
+        lines += ["", "Criteria that stopped the unstable runs: " + ", ".join(
+            f"{n} x {c}" for c, n in kinds.value_counts().items())]
+    return "\n".join(lines) + "\n"
+
+
+# --- the figure -------------------------------------------------------------------------------
+
+def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
+                         n_per_length: int | None = None) -> Path:
+    """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
+    other resolutions below, for the Ca ratios run there); cells coloured by category,
+    unstable cells with the time the run stopped."""
+    from .summary_figures import _pyplot, _save
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+    n_map = int(n_per_length or table["n_per_length"].value_counts().idxmax())
+    extra = [a for a in AXES if a not in _MAIN_AXES and a in table and table[a].nunique() > 1]
+    table = table.assign(layout=[", ".join(str(v) for v in values) for values in
+                                 zip(*(table[a] for a in ["layout", *extra]))])
+    lim = lim.assign(layout=[", ".join(str(v) for v in values) for values in
+                             zip(*(lim[a] for a in ["layout", *extra]))])
+    layouts = list(dict.fromkeys(table["layout"]))
+    alphas = sorted(table["alpha_rho"].unique())
+    ratios = sorted(table["density_ratio"].unique())
+    rows = [(n_map, c) for c in sorted(table.loc[table["n_per_length"] == n_map,
+                                                 "Ca_ratio"].unique(), reverse=True)]
+    rows += sorted({(int(n), c) for n, c in zip(table["n_per_length"], table["Ca_ratio"])
+                    if n != n_map}, key=lambda r: (r[0], -r[1]))
+    names = ["not run", *CATEGORIES]
+    cmap = ListedColormap([COLORS[n] for n in names])
+    fig, axes = plt.subplots(len(layouts), len(alphas), squeeze=False, sharex=True, sharey=True,
+                             figsize=(2.6 * len(alphas) + 1.6, 0.42 * len(rows) * len(layouts)
+                                      + 2.4))
+    index = table.set_index(["layout", "n_per_length", "Ca_ratio", "alpha_rho", "density_ratio"])
+    for r, layout in enumerate(layouts):
+        for c, alpha in enumerate(alphas):
+            ax = axes[r, c]
+            grid = np.zeros((len(rows), len(ratios)))
+            for i, (n, ca) in enumerate(rows):
+                for j, d in enumerate(ratios):
+                    key = (layout, n, ca, alpha, d)
+                    if key not in index.index:
+                        continue
+                    case = index.loc[key]
+                    grid[i, j] = names.index(case["category"])
+                    if case["category"] == "unstable":
+                        ax.text(j, i, f"{case['failure_time']:.2f}", ha="center", va="center",
+                                fontsize=6, color="white")
+                    elif case["category"] == "inaccurate":
+                        text = (f"{100 * case['error']:.0f}%" if case["error"] < 10
+                                else f">{1000:d}%")
+                        ax.text(j, i, text, ha="center", va="center", fontsize=6)
+            ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5, aspect="auto")
+            if n_map in index.index.get_level_values("n_per_length"):
+                ax.axhline(len([1 for n, _ in rows if n == n_map]) - 0.5, color="k", lw=0.8)
+            ax.set_xticks(range(len(ratios)))
+            ax.set_xticklabels([f"{d:g}" for d in ratios], rotation=60, fontsize=7)
+            ax.set_yticks(range(len(rows)))
+            ax.set_yticklabels([f"Ca {ca:g}" + ("" if n == n_map else f", n {n}")
+                                for n, ca in rows], fontsize=7)
+            ax.set_title(f"{layout}, alpha_rho = {alpha:g}", fontsize=9)
+            if r == len(layouts) - 1:
+                ax.set_xlabel("density ratio rho0(beta)/rho0(alpha)", fontsize=8)
+        axes[r, 0].set_ylabel("Ca ratio of beta", fontsize=8)
+    threshold = table.attrs.get("threshold", np.nan)
+    measure = table.attrs.get("measure", "")
+    fig.legend(handles=[
+        Patch(color=COLORS["stable"], label="stable"),
+        Patch(color=COLORS["inaccurate"], label=f"completed, {measure} > {threshold:g} "
+                                                "(number: the error)"),
+        Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
+        Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
+        Patch(color=COLORS["not run"], label="not run")],
+        loc="lower center", ncol=3, fontsize=8, frameon=False)
+    answer = [line.strip() for line in answer_lines(lim)[:1 + len(alphas)]]
+    fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
+                 "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return _save(fig, path)
+
+
+# --- command line -------------------------------------------------------------------------------
+
+def write_text(text: str, path) -> Path:
+    from .io import atomic_output
+    with atomic_output(path) as tmp:
+        Path(tmp).write_text(text)
+    return Path(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m sphshock.stability",
+                                     description="the stability map of a summary")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("map", help="classify the cases, read off the limits, draw the map")
+    p.add_argument("summary", type=Path, help="the stability study's summary (.nc)")
+    p.add_argument("--measure", default="p_mean_rel_error",
+                   help="error variable of the summary judged against --threshold")
+    p.add_argument("--threshold", type=float, default=0.1,
+                   help="largest worst-plateau error of a case counted accurate")
+    p.add_argument("--n-per-length", type=int, help="resolution of the map's main rows")
+    p.add_argument("--cases", type=Path, required=True, help="write the classified cases (CSV)")
+    p.add_argument("--limits", type=Path, required=True, help="write the limits (CSV)")
+    p.add_argument("--text", type=Path, required=True, help="write the answer and the limits")
+    p.add_argument("--figure", type=Path, required=True, help="draw the map (PNG)")
+    args = parser.parse_args(argv)
+    from .summary import write_csv
+    with xr.open_dataset(args.summary, engine="netcdf4") as ds:
+        ds.load()
+    table = classify(ds, args.measure, args.threshold)
+    lim = limits(table)
+    text = limits_text(table, lim)
+    write_csv(table, args.cases)
+    write_csv(lim, args.limits)
+    write_text(text, args.text)
+    stability_map_figure(table, lim, args.figure, args.n_per_length)
+    print(text, end="")
+    print(f"sphshock stability: wrote {args.cases}, {args.limits}, {args.text}, {args.figure}",
+          file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
