@@ -15,17 +15,11 @@ STABILITY_SOURCES = module_sources("stability", "study", "summary", "summary_fig
                                    "exact")
 
 
-def stability_layouts():
-    used = {case.layout for case in STABILITY.cases}
-    return [name for name in STABILITY.layout_names if name in used]
-
-
-def stability_reference_cells():
-    cells = config["stability"].get("reference_cells", config["summary"].get("reference_cells"))
-    return f"--reference-cells {int(cells)}" if cells else ""
-
-
 if STABILITY is not None:
+    STABILITY_LAYOUTS = [name for name in STABILITY.layout_names
+                         if any(case.layout == name for case in STABILITY.cases)]
+    _cells = config["stability"].get("reference_cells") or config["summary"].get("reference_cells")
+    STABILITY_REFERENCE = f"--reference-cells {int(_cells)}" if _cells else ""
 
     localrules:
         stability_case_table,
@@ -56,7 +50,7 @@ if STABILITY is not None:
             csv=f"{STABILITY_DIR}/summary/layout~{{layout}}.csv",
         params:
             margin_h=config["summary"]["margin_h"],
-            reference=stability_reference_cells(),
+            reference=STABILITY_REFERENCE,
         log:
             "logs/stability/summarize/layout~{layout}.log",
         shell:
@@ -65,9 +59,9 @@ if STABILITY is not None:
 
     rule stability_summarize:
         input:
-            nc=expand(f"{STABILITY_DIR}/summary/layout~{{layout}}.nc", layout=stability_layouts()),
+            nc=expand(f"{STABILITY_DIR}/summary/layout~{{layout}}.nc", layout=STABILITY_LAYOUTS),
             csv=expand(f"{STABILITY_DIR}/summary/layout~{{layout}}.csv",
-                       layout=stability_layouts()),
+                       layout=STABILITY_LAYOUTS),
             code=STABILITY_SOURCES,
         output:
             nc=STABILITY_SUMMARY,
