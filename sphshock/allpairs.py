@@ -9,11 +9,12 @@ import numpy as np
 
 def rates(x, u, rho, mass, rho0, Ca, eta=1.2, kappa=4.0, alpha_u=1.0, beta=2.0,
           alpha_rho=0.4, variable_h=True, viscosity=True, mass_flux=True, h=None,
-          mass_flux_form="paper"):
+          mass_flux_form="paper", omega_form="mass"):
     """Return (drho/dt, du/dt, Omega, h) for one state, from dense N x N matrices.
 
     `mass_flux_form` as in the scene's effects: "paper" (23), "volume" (23) plus the
-    relaxation to the spacing density, "delta" (delta-SPH in pressure form)."""
+    relaxation to the spacing density, "delta" (delta-SPH in pressure form); `omega_form`
+    as numerics.omega: Omega from masses over rho_i (eq. 12) or from volumes m_j/rho_j."""
     h = eta * mass / rho if variable_h else np.asarray(h, dtype=float)
     p = (rho - rho0) / Ca
     c = 1.0 / np.sqrt(Ca)
@@ -31,7 +32,9 @@ def rates(x, u, rho, mass, rho0, Ca, eta=1.2, kappa=4.0, alpha_u=1.0, beta=2.0,
 
     if variable_h:                                        # (12), j = i included
         dw_dh = w_hi * (2.0 * (xij / h[:, None]) ** 2 - 1.0) / h[:, None]
-        omega = 1.0 + h / rho * np.sum(np.where(inside, mass[None, :] * dw_dh, 0.0), axis=1)
+        weights = mass / rho if omega_form == "volume" else mass
+        factor = h if omega_form == "volume" else h / rho
+        omega = 1.0 + factor * np.sum(np.where(inside, weights[None, :] * dw_dh, 0.0), axis=1)
     else:
         omega = np.ones_like(x)
 

@@ -185,13 +185,16 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
 @njit(cache=True)
 def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
                   alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux,
-                  volume_flux, delta_diffusion):
+                  volume_flux, delta_diffusion, omega_volume):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
     `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = ten arrays of
     length N, filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
     p/Omega, and (delta_diffusion only) grad p and its renormalisation.
-    With variable_h off, h is left as given and Omega = 1.
+    With variable_h off, h is left as given and Omega = 1. With `omega_volume` Omega sums
+    volumes, Omega_i = 1 + sum_j (m_j/rho_j) W_ij(h_i) (2 q^2 - 1), instead of masses over
+    rho_i (eq. 12): the same in one material at uniform density, but not dominated by the
+    heavy side next to a large density jump (numerics.omega = volume).
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
     pair_i, pair_j, pair_ei, pair_ej = pairs
@@ -205,13 +208,14 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
         grad[i] = 2.0 * INV_SQRT_PI * inv_h[i] ** 3
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = mass[i] * inv_rho[i]
-    npairs = build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omega,
+    weights = vol if len(omega_volume) else mass
+    npairs = build_pairs(x, h, inv_h, kappa, weights, pair_i, pair_j, pair_ei, pair_ej, omega,
                          variable_h)
     if npairs < 0:
         return npairs
     for i in range(n):
         if len(variable_h):
-            omega[i] = 1.0 + omega[i] * inv_rho[i]
+            omega[i] = 1.0 + (omega[i] if len(omega_volume) else omega[i] * inv_rho[i])
         else:
             omega[i] = 1.0
         cont[i] = rho[i] / omega[i]
@@ -296,7 +300,7 @@ def state_is_sound(x, rho, u, h):
 def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
             pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux,
-            volume_flux, delta_diffusion):
+            volume_flux, delta_diffusion, omega_volume):
     """`nsteps` leapfrog steps of eqs. (19c-f), in place.
 
     State on entry: x^k, (rho, u)^(k-1/2) and the rates of step k-1 taken with
@@ -323,7 +327,7 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
         npairs = compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa,
                                alpha_u, beta, alpha_rho, pairs, work, drho, du,
                                variable_h, viscosity, mass_flux, volume_flux,
-                               delta_diffusion)
+                               delta_diffusion, omega_volume)
         if npairs < 0:
             return step, -1, -1
         kick = 0.5 * (dt_prev + dt)

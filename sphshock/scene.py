@@ -61,6 +61,9 @@ class Numerics(_Strict):
     cfl: Optional[float] = Field(None, gt=0, le=1, description="safety factor omega of eq. (20)")
     momentum_tolerance: float = Field(1e-10, gt=0, description="largest relative momentum drift")
     energy_tolerance: float = Field(1e-3, ge=0, description="largest relative energy rise")
+    # Omega of eq. (12) summed over masses / rho_i (the paper) or over volumes m_j/rho_j:
+    # equal in a uniform material; `volume` keeps large density jumps stable (README).
+    omega: Literal["mass", "volume"] = "mass"
 
     @model_validator(mode="after")
     def _one_time_step_rule(self):

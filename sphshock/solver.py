@@ -167,10 +167,15 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
             np.asarray(mass, float), np.asarray(rho0, float), 1.0 / np.asarray(Ca, float),
             eos.sound_speed(np.asarray(Ca, float)), numerics.eta, numerics.kappa,
             numerics.alpha_u, numerics.beta, numerics.alpha_rho, pairs, work, drho, du,
-            *plan.kernel_flags())
+            *kernel_flags(plan, numerics))
         if npairs >= 0:
             return drho, du, work[1].copy()
         capacity *= 4
+
+
+def kernel_flags(plan: EffectsPlan, numerics) -> tuple:
+    """The kernels' compile-time switches: the plan's effects, then numerics.omega."""
+    return plan.kernel_flags() + (kernels.ON if numerics.omega == "volume" else kernels.OFF,)
 
 
 def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
@@ -197,7 +202,7 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     plan = plan or plan_effects(scene)
     particles = make_particles(scene)
     state = _State(particles, scene)
-    flags = plan.kernel_flags()
+    flags = kernel_flags(plan, scene.numerics)
     dt_max = scene.time_step()
     result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
     report = _progress_printer(progress)
@@ -343,7 +348,7 @@ def estimate_cost(scene: Scene, plan: EffectsPlan, calibration_steps: int = 30) 
     machine, this resolution and these effects.
     """
     particles = make_particles(scene)
-    flags = plan.kernel_flags()
+    flags = kernel_flags(plan, scene.numerics)
     warm_up(flags)
     state = _State(particles, scene)
     dt = scene.time_step()

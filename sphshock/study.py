@@ -480,6 +480,7 @@ def warm_numba_cache(out: str | Path | None = None) -> dict:
     (or a job started by hand) never write the cache together.
     """
     import time
+    from . import kernels
     from .effects import MASS_FLUX_FORMS, EffectsPlan
     from .solver import warm_up
     timings = {}
@@ -490,7 +491,7 @@ def warm_numba_cache(out: str | Path | None = None) -> dict:
                            mass_flux_form=form or "paper")
         name = (f"variable_h={'on' if variable_h else 'off'},"
                 f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}")
-        timings[name] = warm_up(plan.kernel_flags())
+        timings[name] = warm_up(plan.kernel_flags() + (kernels.OFF,))   # numerics.omega=mass
     report = {"total_seconds": time.perf_counter() - start, "variants": timings}
     if out:
         # the flag file holds no timings: re-making it gives the same bytes (Snakemake

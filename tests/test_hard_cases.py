@@ -361,3 +361,26 @@ def test_stability_map_reads_the_limit_off_real_runs(tmp_path, monkeypatch):
     text = (tmp_path / "l.txt").read_text()
     assert "alpha_rho = 0: light layer 1:1 (1:10 fails); heavy layer 1:1 (10:1 fails)" in text
     assert "alpha_rho = 0.8:" in text and (tmp_path / "map.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("scene, rho0, p_bound, rho_bound", [
+    # measured (n = 200, alpha_rho = 0.4): worst headline plateau at t = 0.2, 0.35
+    ("hard-light-in-heavy", 0.01, 0.06, 0.055),   # p 4.5 %, rho 4.2 %
+    ("hard-heavy-in-light", 100.0, 0.12, 0.055),  # p 9.9 %, rho 4.2 %
+])
+def test_omega_from_volumes_carries_density_ratio_100(scene, rho0, p_bound, rho_bound):
+    """numerics.omega = volume (Omega of eq. 12 summed over volumes, not masses over rho_i):
+    the 1:100 and 100:1 layers that stop with the paper's Omega run to the end, inside
+    stated plateau bounds; 1:1000 still stops (README, Stability map)."""
+    paper = cached_run(scene, "n_per_length=200", f"materials.beta.rho0={rho0}")
+    assert not paper.completed
+    result = cached_run(scene, "n_per_length=200", f"materials.beta.rho0={rho0}",
+                        "numerics.omega=volume")
+    assert_stable(result)
+    plateaus, _ = error_rows(result, [0.2, 0.35])
+    assert len(plateaus) >= 1
+    assert plateaus.p_mean_rel_error.max() <= p_bound
+    assert plateaus.rho_mean_rel_error.max() <= rho_bound
+    beyond = cached_run("hard-light-in-heavy", "n_per_length=200", "materials.beta.rho0=0.001",
+                        "numerics.omega=volume")
+    assert_stops_clearly(beyond, ("particle order",))

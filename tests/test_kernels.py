@@ -112,3 +112,25 @@ def test_pair_buffer_overflow_is_reported_not_written_past():
     tiny = (np.empty(3, np.int64), np.empty(3, np.int64), np.empty(3), np.empty(3))
     npairs = kernels.build_pairs(x, h, 1 / h, 4.0, mass, *tiny, np.zeros(30), kernels.ON)
     assert npairs == -1
+
+
+def test_omega_from_volumes_equals_all_pairs_and_eq_12_in_a_uniform_material():
+    """numerics.omega = volume: Omega_i = 1 + sum_j (m_j/rho_j) W_ij (2 q^2 - 1)."""
+    x, u, rho, mass, rho0, Ca = random_state(n=90, seed=5, layered=True)
+    numerics = Numerics(kappa=12.0, alpha_rho=0.4, omega="volume")
+    drho, du, omega = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan())
+    ref_drho, ref_du, ref_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=12.0,
+                                                    alpha_rho=0.4, omega_form="volume")
+    _, _, mass_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=12.0, alpha_rho=0.4)
+    assert np.abs(omega - mass_omega).max() > 1e-3                  # the two forms differ here
+    assert np.allclose(omega, ref_omega, rtol=1e-12, atol=0)
+    assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()
+    assert np.abs(du - ref_du).max() <= 1e-12 * np.abs(ref_du).max()
+    # one material at uniform density: both forms are eq. (12)
+    n = 80
+    x, rho = np.arange(n) / 100.0, np.full(n, 1.3)
+    mass, rho0, Ca = np.full(n, 1.3 / 100.0), np.ones(n), np.ones(n)
+    _, _, by_volume = evaluate_rates(x, np.zeros(n), rho, mass, rho0, Ca,
+                                     Numerics(omega="volume"), plan())
+    _, _, by_mass = evaluate_rates(x, np.zeros(n), rho, mass, rho0, Ca, Numerics(), plan())
+    assert np.allclose(by_volume, by_mass, rtol=1e-14, atol=0)
