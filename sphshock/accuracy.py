@@ -52,7 +52,7 @@ from .study import AXES, FLOAT_AXES, Case, Study, StudyError, yaml_value
 CURVE_AXES = ("n_per_length", "alpha_rho")
 
 SWITCHES = ("variable_h", "viscosity", "mass_flux")
-BASELINE = "none"                       # the effect run with every effect as the scene has it
+BASELINE = "none"                       # the effect run with every switch of the study on
 EFFECTS_DIR = "results/accuracy/effects"
 EFFECTS_LOG_DIR = "logs/accuracy/effects"
 EFFECTS_BENCHMARK_DIR = "results/benchmarks/accuracy/effects"
@@ -186,11 +186,13 @@ class AccuracyStudy(Study):
         return wanted
 
     def effect_overrides(self, effect: EffectCase) -> dict:
-        """The case's overrides, then the variant's, then ``effects.<off> = off``."""
+        """The case's overrides, then the variant's, then every switch of the study ``on``
+        but ``effects.<off> = off`` (the baseline, off = none, has them all on)."""
+        spec = self.block["effects"]
         out = self.overrides(self.effect_base_case(effect.n_per_length))
-        out.update(self.block["effects"]["variants"][effect.variant] or {})
-        if effect.off != BASELINE:
-            out[f"effects.{effect.off}"] = "off"
+        out.update(spec["variants"][effect.variant] or {})
+        for switch in spec["switches"]:
+            out[f"effects.{switch}"] = "off" if switch == effect.off else "on"
         return out
 
     def effect_shell_arguments(self, effect: EffectCase) -> str:
@@ -976,7 +978,9 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
             ax.set_xticklabels(labels)
             ax.grid(True, axis="y", which="both", alpha=0.3)
         left.set_ylabel(f"{variant}\nsolver time / time with all on")
-        left.legend(fontsize=7.5, loc="upper right")
+        left.legend(fontsize=7.5, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.08),
+                    frameon=False)
+        left.set_ylim(0, max(1.15, 1.1 * left.get_ylim()[1]))
         right.set_ylabel("relative error (non-dimensional)")
         right.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.08),
                      frameon=False)
