@@ -56,10 +56,13 @@ def child_run(cache_dir: str, count: int = 1) -> list[dict]:
     return out
 
 
-def solver_speed(n_per_length: int) -> dict:
+def solver_speed(n_per_length: int, repeats: int = 5) -> dict:
+    """The fastest of `repeats` runs (after one to warm up): a shared machine only ever
+    makes a run slower, so the minimum is the machine's speed."""
     scene = load_scene("zisis2013", [f"n_per_length={n_per_length}"])
     run(scene, progress=False)                          # warm
-    result = run(scene, progress=False)
+    result = min((run(scene, progress=False) for _ in range(repeats)),
+                 key=lambda r: r.wall_seconds)
     return {"n_per_length": n_per_length, "particles": result.particles.count,
             "steps": result.steps, "wall_seconds": result.wall_seconds,
             "particle_steps_per_second": result.particle_steps_per_second,
