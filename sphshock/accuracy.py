@@ -46,6 +46,7 @@ import pandas as pd
 import xarray as xr
 
 from .scene import SceneError
+from .io import write_text
 from .study import AXES, FLOAT_AXES, Case, Study, StudyError, yaml_value
 
 # the axes along a curve; every other axis of a case has one value per scene (layout)
@@ -1003,13 +1004,6 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
 def _open(path) -> xr.Dataset:
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
-
-
-def write_text(text: str, path) -> Path:
-    from .io import atomic_output
-    with atomic_output(path, suffix=".txt") as tmp:
-        Path(tmp).write_text(text)
-    return Path(path)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -162,6 +162,20 @@ def atomic_output(path: str | Path, suffix: str = ".tmp"):
         raise
 
 
+def write_text(text: str, path: str | Path) -> Path:
+    """Write a text file atomically (see `atomic_output`)."""
+    with atomic_output(path, suffix=".txt") as tmp:
+        Path(tmp).write_text(text)
+    return Path(path)
+
+
+def write_csv(table, path: str | Path) -> Path:
+    """Write a pandas table as CSV (no index), atomically."""
+    with atomic_output(path, suffix=".csv") as tmp:
+        table.to_csv(tmp, index=False)
+    return Path(path)
+
+
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     """Write `ds` as compressed netCDF4, atomically (see `atomic_output`)."""
     encoding = {}

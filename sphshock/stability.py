@@ -43,6 +43,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .io import write_text
 from .study import AXES, Study, density_ratio
 
 STABILITY_DIR = "results/stability"
@@ -321,13 +322,6 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
 
 
 # --- command line -------------------------------------------------------------------------------
-
-def write_text(text: str, path) -> Path:
-    from .io import atomic_output
-    with atomic_output(path) as tmp:
-        Path(tmp).write_text(text)
-    return Path(path)
-
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sphshock.stability",

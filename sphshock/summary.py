@@ -28,9 +28,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import math
-import os
 import sys
-import tempfile
 import traceback
 from pathlib import Path
 
@@ -38,6 +36,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .io import write_csv, write_netcdf
 from .study import AXES, FLOAT_AXES, STRING_AXES
 
 # Per-case variables: name -> (long_name, units).
@@ -418,35 +417,10 @@ def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
 
 def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
     """Write the summary as netCDF4 (temporary file, then rename)."""
-    from .io import write_netcdf
     ds = ds.copy()
     for var in ds.variables.values():        # encodings read from merged parts do not apply
         var.encoding = {}
-    path = write_netcdf(ds, path)
-    _readable(path)
-    return path
-
-
-def _readable(path: Path) -> None:
-    """Give a file written through mkstemp (mode 0600) the usual mode of new files."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
-
-
-def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        table.to_csv(tmp, index=False)
-        _readable(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_netcdf(ds, path)        # atomic, with the usual file mode
 
 
 # --- command line -----------------------------------------------------------------------

@@ -21,7 +21,7 @@ import pandas as pd
 import xarray as xr
 
 from .effects import FORM_MEANING, MASS_FLUX_FORMS
-from .io import atomic_output
+from .io import write_csv, write_text
 from .study import AXES, Study, StudyError
 
 TREATMENTS_DIR = "results/treatments"
@@ -217,8 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     with xr.open_dataset(args.summary, engine="netcdf4") as ds:
         ds.load()
     measures = case_measures(ds)
-    with atomic_output(args.table) as tmp:
-        measures.to_csv(tmp, index=False)
+    write_csv(measures, args.table)
     work_precision_figure(measures, args.figure, layouts=args.layouts)
     if args.headline:
         from .study import Case
@@ -234,8 +233,7 @@ def main(argv: list[str] | None = None) -> int:
             results[key] = headline(case.run_path)
             oscillation[key] = float(row["oscillation"])
         text = headline_text(results, oscillation, args.headline_layout, args.headline_n)
-        with atomic_output(args.headline) as tmp:
-            Path(tmp).write_text(text)
+        write_text(text, args.headline)
         print(text)
     print(f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
           file=sys.stderr)

@@ -46,22 +46,9 @@ say() { echo "start_cluster: $*"; }
 die() { echo "start_cluster: error: $*" >&2; exit 1; }
 cannot() { echo "start_cluster: cannot host a SLURM cluster here: $*" >&2; exit 2; }
 
-# The live PID in a PID file whose process has the given name (nothing otherwise).
-live_pid() {
-    local file=$1 name=$2 pid
-    [ -s "$file" ] || return 0
-    pid=$(tr -dc '0-9' < "$file")
-    [ -n "$pid" ] && [ -r "/proc/$pid/comm" ] || return 0
-    is_running "$pid" "$name" && echo "$pid"
-    return 0
-}
-
-# Whether process $1 exists, is named $2 and is not a zombie.
-is_running() {
-    local stat
-    stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
-    [ "$(cat "/proc/$1/comm" 2>/dev/null)" = "$2" ] && [ "$(echo "${stat##*) }" | cut -c1)" != Z ]
-}
+# live_pid FILE NAME, is_running PID NAME
+# shellcheck source=scripts/slurm/common.sh
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 # A process of this name that is not the one in our PID file (another installation's).
 foreign_pid() {

@@ -16,21 +16,9 @@ die() { echo "stop_cluster: error: $*" >&2; exit 1; }
 
 [ "$(id -u)" = 0 ] || die "this script must run as root (the daemons run as root and munge); run: sudo $0"
 
-live_pid() {
-    local file=$1 name=$2 pid
-    [ -s "$file" ] || return 0
-    pid=$(tr -dc '0-9' < "$file")
-    [ -n "$pid" ] && [ -r "/proc/$pid/comm" ] || return 0
-    is_running "$pid" "$name" && echo "$pid"
-    return 0
-}
-
-# Whether process $1 exists, is named $2 and is not a zombie.
-is_running() {
-    local stat
-    stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
-    [ "$(cat "/proc/$1/comm" 2>/dev/null)" = "$2" ] && [ "$(echo "${stat##*) }" | cut -c1)" != Z ]
-}
+# live_pid FILE NAME, is_running PID NAME
+# shellcheck source=scripts/slurm/common.sh
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 # Jobs still queued or running would leave job steps behind when slurmd stops.
 if [ -n "$(live_pid "$STATE/slurmctld.pid" slurmctld)" ] && command -v squeue > /dev/null; then
