@@ -470,23 +470,24 @@ def module_sources(*names: str) -> list[str]:
 
 # --- Numba warm-up ----------------------------------------------------------------------
 
-def warm_numba_cache(out: str | Path | None = None) -> dict:
-    """Compile (or load) the kernel for every combination of effects, once.
+def warm_numba_cache(out: str | Path | None = None, forms=("paper",)) -> dict:
+    """Compile (or load) the kernels of the usual effect combinations, once.
 
-    Every case uses one of the 16 combinations of variable_h, viscosity and
-    mass_flux (off, or on in one of its forms); compiling all of them (~25 s from a
-    cold cache) before the simulations start means no job compiles, and concurrent jobs only read the
-    cache. `solver.warm_up` holds a file lock while compiling, so two warm-ups
-    (or a job started by hand) never write the cache together.
+    The 8 combinations of variable_h, viscosity and mass_flux (off, or on in each of
+    `forms`; by default the paper's form) with the paper's Omega: compiling them (~15 s
+    from a cold cache) before the simulations start means that the usual jobs only read
+    the cache. The other treatments and numerics.omega = volume compile on first use
+    (~2 s each). `solver.warm_up` holds a file lock while compiling, so concurrent jobs
+    (or a warm-up and a job started by hand) never write the cache together.
     """
     import time
     from . import kernels
-    from .effects import MASS_FLUX_FORMS, EffectsPlan
+    from .effects import EffectsPlan
     from .solver import warm_up
     timings = {}
     start = time.perf_counter()
     for variable_h, viscosity, form in itertools.product(
-            (True, False), (True, False), (None, *MASS_FLUX_FORMS)):
+            (True, False), (True, False), (None, *forms)):
         plan = EffectsPlan(variable_h, viscosity, form is not None, {},
                            mass_flux_form=form or "paper")
         name = (f"variable_h={'on' if variable_h else 'off'},"
@@ -543,7 +544,7 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("cases", help="print the cases of a config (no schema defaults applied)")
     p.add_argument("config", type=Path)
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
-    p = sub.add_parser("warm", help="compile the Numba kernels for every effects combination")
+    p = sub.add_parser("warm", help="compile the Numba kernels of the usual effect combinations")
     p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
     p = sub.add_parser("warm-exact", help="compile the Numba kernels of sphshock.exact")
     p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
