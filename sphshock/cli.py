@@ -101,8 +101,10 @@ def cmd_run(args) -> int:
 
 
 def cmd_scenes(args) -> int:
-    for name, description in builtin_scenes().items():
-        print(f"{name:<14} {description}")
+    scenes = builtin_scenes()
+    width = max(map(len, scenes), default=0)
+    for name, description in scenes.items():
+        print(f"{name:<{width}}  {description}")
     return 0
 
 
