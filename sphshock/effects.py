@@ -32,11 +32,12 @@ class EffectsPlan:
 
     def kernel_flags(self) -> tuple:
         """The switches in the form the kernels take (kernels.ON / kernels.OFF):
-        variable_h, viscosity, then one switch per mass-flux form."""
-        flags = [kernels.ON if getattr(self, name) else kernels.OFF for name in EFFECTS[:2]]
-        flags += [kernels.ON if self.mass_flux and self.mass_flux_form == form else kernels.OFF
-                  for form in MASS_FLUX_FORMS]
-        return tuple(flags)
+        variable_h, viscosity, the term (23), the relaxation to the spacing density, and
+        delta-SPH. The `volume` form is (23) plus the relaxation."""
+        form = self.mass_flux_form if self.mass_flux else None
+        switches = (self.variable_h, self.viscosity, form in ("paper", "volume"),
+                    form == "volume", form == "delta")
+        return tuple(kernels.ON if on else kernels.OFF for on in switches)
 
     def as_dict(self) -> dict:
         plan = {name: {"on": getattr(self, name), "reason": self.reasons[name]}

@@ -119,7 +119,7 @@ def pressure_gradient(x, p, vol, npairs, pair_i, pair_j, grad, pair_ei, pair_ej,
 @njit(cache=True)
 def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
                grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
-               pair_ej, drho, du, viscosity, mass_flux, volume_flux, delta_diffusion):
+               pair_ej, drho, du, viscosity, mass_flux, delta_diffusion):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
     Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
@@ -128,10 +128,9 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
     is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
     r_ij = sign(x_i - x_j) = -1 and dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
 
-    The dissipative density term is one of three forms (at most one is on):
-    `mass_flux` the paper's (23); `volume_flux` (23) plus a relaxation of rho to the
-    particle spacing (`relax_to_spacing_density`); `delta_diffusion` the delta-SPH term
-    in pressure form (see below).
+    The dissipative density term: `mass_flux` the paper's (23) (also the `volume` form,
+    which `compute_rates` follows with `relax_to_spacing_density`), or `delta_diffusion`
+    the delta-SPH term in pressure form (see below).
     """
     for i in range(x.size):
         drho[i] = 0.0
@@ -153,7 +152,7 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
         f = (p_omega[i] * dwi + p_omega[j] * dwj) * inv_rho[i] * inv_rho[j]
         du[i] -= mass[j] * f
         du[j] += mass[i] * f
-        if len(viscosity) or len(mass_flux) or len(volume_flux):
+        if len(viscosity) or len(mass_flux):
             # r_ij * mean dW/dx_i, eq. (21): negative for every pair
             rdw = -0.5 * (dwi + dwj)
             w = -du_ij                            # w_ij = (u_i - u_j) r_ij
@@ -164,7 +163,7 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
                     q = alpha_u * vsig * 2.0 / (rho[i] + rho[j]) * du_ij * rdw
                     du[i] += mass[j] * q
                     du[j] -= mass[i] * q
-            if len(mass_flux) or len(volume_flux):
+            if len(mass_flux):
                 # (23), final form: a flux driven by the pressure difference
                 g = alpha_rho * (p[i] - p[j]) / vsig * rdw
                 drho[i] += vol[j] * g
@@ -185,7 +184,7 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
 @njit(cache=True)
 def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
                   alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux,
-                  volume_flux, delta_diffusion, omega_volume):
+                  spacing_relaxation, delta_diffusion, omega_volume):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
     `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = ten arrays of
@@ -222,8 +221,8 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
         p_omega[i] = p[i] / omega[i]
     pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
                grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
-               pair_ej, drho, du, viscosity, mass_flux, volume_flux, delta_diffusion)
-    if len(volume_flux):
+               pair_ej, drho, du, viscosity, mass_flux, delta_diffusion)
+    if len(spacing_relaxation):
         relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho)
     return npairs
 
@@ -300,7 +299,7 @@ def state_is_sound(x, rho, u, h):
 def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
             pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux,
-            volume_flux, delta_diffusion, omega_volume):
+            spacing_relaxation, delta_diffusion, omega_volume):
     """`nsteps` leapfrog steps of eqs. (19c-f), in place.
 
     State on entry: x^k, (rho, u)^(k-1/2) and the rates of step k-1 taken with
@@ -326,7 +325,7 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
                     return step, status, i
         npairs = compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa,
                                alpha_u, beta, alpha_rho, pairs, work, drho, du,
-                               variable_h, viscosity, mass_flux, volume_flux,
+                               variable_h, viscosity, mass_flux, spacing_relaxation,
                                delta_diffusion, omega_volume)
         if npairs < 0:
             return step, -1, -1

@@ -22,7 +22,7 @@ import xarray as xr
 
 from .effects import FORM_MEANING, MASS_FLUX_FORMS
 from .io import write_csv, write_text
-from .study import AXES, Study, StudyError
+from .study import AXES, Case, Study, StudyError
 
 TREATMENTS_DIR = "results/treatments"
 
@@ -220,7 +220,6 @@ def main(argv: list[str] | None = None) -> int:
     write_csv(measures, args.table)
     work_precision_figure(measures, args.figure, layouts=args.layouts)
     if args.headline:
-        from .study import Case
         chosen = measures[(measures["layout"] == args.headline_layout)
                           & (measures["n_per_length"] == args.headline_n)
                           & (measures["completed"] == 1)]
