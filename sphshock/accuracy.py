@@ -46,7 +46,7 @@ import pandas as pd
 import xarray as xr
 
 from .scene import SceneError
-from .io import write_text
+from .io import read_netcdf, write_text
 from .study import AXES, FLOAT_AXES, Case, Study, StudyError, yaml_value
 
 # the axes along a curve; every other axis of a case has one value per scene (layout)
@@ -462,8 +462,7 @@ def effect_records(effects: pd.DataFrame, variable: str = "rho", margin_h: float
     log = log or (lambda line: print(line, file=sys.stderr))
     rows = []
     for row in effects.to_dict("records"):
-        with xr.open_dataset(row["run"], engine="netcdf4") as ds:
-            ds.load()
+        ds = read_netcdf(row["run"])
         record = {"variant": str(row["variant"]), "n_per_length": int(row["n_per_length"]),
                   "off": str(row["off"])}
         record.update(run_record(ds))
@@ -569,8 +568,7 @@ def keep_fastest(runs, out) -> Path:
             times.append((float(ds.attrs.get("cpu_seconds", np.inf)),
                           float(ds.attrs.get("wall_seconds", np.inf))))
     best = min(range(len(runs)), key=lambda k: times[k][0])
-    with xr.open_dataset(runs[best], engine="netcdf4") as ds:
-        ds.load()
+    ds = read_netcdf(runs[best])
     ds.attrs.update(
         timing_repeats=len(runs),
         timing_note=f"the fastest (by solver CPU time) of {len(runs)} runs; CPU s: "
@@ -1001,11 +999,6 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
 
 # --- command line ------------------------------------------------------------------------------
 
-def _open(path) -> xr.Dataset:
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sphshock.accuracy",
                                      description="accuracy against cost of a study")
@@ -1057,7 +1050,7 @@ def main(argv: list[str] | None = None) -> int:
             write_text(text, args.text)
         print(text)
         return 0
-    ds = _open(args.summary)
+    ds = read_netcdf(args.summary)
     if args.command == "table":
         print(text_report(ds), end="")
         return 0

@@ -145,9 +145,8 @@ def cmd_exact(args) -> int:
 
 def cmd_errors(args) -> int:
     from . import errors
-    import xarray as xr
-    with xr.open_dataset(args.run, engine="netcdf4") as ds:
-        ds.load()
+    from .io import read_netcdf
+    ds = read_netcdf(args.run)
     table = errors.error_table(ds, margin_h=args.margin_h)
     print(f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
           f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h")

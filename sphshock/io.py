@@ -162,6 +162,12 @@ def atomic_output(path: str | Path, suffix: str = ".tmp"):
         raise
 
 
+def read_netcdf(path: str | Path) -> xr.Dataset:
+    """A netCDF file read whole into memory (netCDF4 engine) and closed again."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
 def write_text(text: str, path: str | Path) -> Path:
     """Write a text file atomically (see `atomic_output`)."""
     with atomic_output(path, suffix=".txt") as tmp:

@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import write_text
+from .io import read_netcdf, write_text
 from .study import AXES, Study, density_ratio
 
 STABILITY_DIR = "results/stability"
@@ -340,8 +340,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--figure", type=Path, required=True, help="draw the map (PNG)")
     args = parser.parse_args(argv)
     from .summary import write_csv
-    with xr.open_dataset(args.summary, engine="netcdf4") as ds:
-        ds.load()
+    ds = read_netcdf(args.summary)
     table = classify(ds, args.measure, args.threshold)
     lim = limits(table)
     text = limits_text(table, lim)

@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import write_csv, write_netcdf
+from .io import read_netcdf, write_csv, write_netcdf
 from .study import AXES, FLOAT_AXES, STRING_AXES
 
 # Per-case variables: name -> (long_name, units).
@@ -242,8 +242,7 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
     for row in cases.sort_values(list(AXES)).to_dict("records"):
         keys = {axis: row[axis] for axis in AXES}
         record = dict(keys)
-        with xr.open_dataset(row["run"], engine="netcdf4") as ds:
-            ds.load()
+        ds = read_netcdf(row["run"])
         record.update(run_record(ds))
         record.update(benchmark_record(row.get("benchmark", "")))
         record["errors_status"] = "not computed (sphshock.errors missing)"
@@ -446,8 +445,7 @@ def run_from_args(args) -> int:
     if args.merge:
         parts = []
         for path in args.inputs:
-            with xr.open_dataset(path, engine="netcdf4") as part:
-                parts.append(part.load())
+            parts.append(read_netcdf(path))
         ds = merge_summaries(parts)
         tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in args.inputs
                           if p.with_suffix(".csv").is_file()], ignore_index=True)

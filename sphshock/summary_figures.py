@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .io import read_netcdf
 from .study import AXES, parse_stem
 
 ND = "non-dimensional"
@@ -82,11 +83,6 @@ def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
                              f"(it has {', '.join(forms)})")
         form = forms[0]
     return ds.sel(mass_flux_form=form, drop=True)
-
-
-def _open(path) -> xr.Dataset:
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
 
 
 # --- which error measures ------------------------------------------------------------------
@@ -444,7 +440,7 @@ def momentum_drift(run_paths: list, path) -> Path:
         for params, run_path in runs:
             if params["layout"] != layout:
                 continue
-            ds = _open(run_path)
+            ds = read_netcdf(run_path)
             t = ds["time_history"].values
             dm = ds["momentum_change_history"].values
             if dm.size:
@@ -490,7 +486,7 @@ def paper_profiles(run_path, times: list[float], path) -> Path:
         raise RuntimeError(f"sphshock.figures is not available ({err}); the profile figures "
                            "need it") from None
     _pyplot()
-    ds = _open(run_path)
+    ds = read_netcdf(run_path)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
@@ -543,7 +539,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.kind == "profiles":
         out = paper_profiles(args.run, args.times, args.out)
     else:
-        ds = _open(args.summary)
+        ds = read_netcdf(args.summary)
         if args.kind == "errors":
             out = errors_vs_alpha_rho(ds, args.layout, args.n_per_length, args.out, args.measure)
         elif args.kind == "errors-resolution":

@@ -21,7 +21,7 @@ import pandas as pd
 import xarray as xr
 
 from .effects import FORM_MEANING, MASS_FLUX_FORMS
-from .io import write_csv, write_text
+from .io import read_netcdf, write_csv, write_text
 from .study import AXES, Case, Study, StudyError
 
 TREATMENTS_DIR = "results/treatments"
@@ -158,8 +158,7 @@ def headline(run_path, margins=(4.0, 10.0)) -> list[dict]:
     gamma|alpha contact) and on both sides of the alpha|beta interface at t = 0.2, for
     plateau margins of a few and of many smoothing lengths."""
     from .errors import error_table
-    with xr.open_dataset(run_path, engine="netcdf4") as ds:
-        ds.load()
+    ds = read_netcdf(run_path)
     out = []
     for margin in margins:
         table = error_table(ds, margin_h=margin).to_dataframe()
@@ -214,8 +213,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--layouts", nargs="+", help="layouts in the order of the figure")
     args = parser.parse_args(argv)
 
-    with xr.open_dataset(args.summary, engine="netcdf4") as ds:
-        ds.load()
+    ds = read_netcdf(args.summary)
     measures = case_measures(ds)
     write_csv(measures, args.table)
     work_precision_figure(measures, args.figure, layouts=args.layouts)
