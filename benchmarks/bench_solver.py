@@ -20,7 +20,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 
 from sphshock import allpairs
 from sphshock.effects import plan_effects

@@ -33,93 +33,128 @@ STATUS_NAMES = {STATUS_NONFINITE: "non-finite value", STATUS_RHO: "density rho <
                 STATUS_ORDER: "particle order in x lost (x[i+1] <= x[i])"}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gaussian(r, h):
     """W(r, h) = exp(-(r/h)^2) / (h sqrt(pi)), eq. (17)."""
     q = r / h
     return math.exp(-q * q) / (h * SQRT_PI)
 
 
-@njit(cache=True)
-def build_pairs(x, h, inv_h, kappa, mass, pair_i, pair_j, pair_ei, pair_ej, omega, variable_h):
+# exp(x) = 2^k exp(r), x = k ln 2 + r, |r| <= ln(2)/2, for `exp_neg`
+LOG2_E = 1.4426950408889634
+LN2_HI = 0.693147180369123816490          # ln 2 split so that k * LN2_HI is exact
+LN2_LO = 1.90821492927058770002e-10
+# Taylor coefficients 1/12!, ..., 1/2!, 1, 1 of exp(r): truncation error < 2e-16 on |r| <= ln(2)/2
+EXP_TAYLOR = tuple(1.0 / math.factorial(k) for k in range(12, -1, -1))
+
+
+def new_pair_buffers(n: int, capacity: int) -> tuple:
+    """The pair buffers `build_pairs` fills, for n particles and up to `capacity` pairs:
+    (pair_start, pair_j, q_i^2, q_j^2, exp(-q_i^2), exp(-q_j^2), scratch)."""
+    return (np.empty(n + 1, np.int64), np.empty(capacity, np.int64),
+            *(np.empty(capacity) for _ in range(4)), np.empty(capacity, np.int64))
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def exp_neg(q2, out, scratch, count):
+    """out[k] = exp(-q2[k]) for k < count, to 1 ulp, as a loop that LLVM vectorises
+    (libm's exp is one call per value). q2 >= 0; beyond 700 the value is 1e-304 (W = 0)."""
+    for k in range(count):
+        x = -min(q2[k], 700.0)
+        n = math.floor(x * LOG2_E + 0.5)
+        r = x - n * LN2_HI - n * LN2_LO
+        value = 0.0
+        for c in EXP_TAYLOR:
+            value = value * r + c
+        out[k] = value
+        scratch[k] = (np.int64(n) + 1023) << 52          # the bits of the double 2^n
+    scale = scratch.view(np.float64)
+    for k in range(count):
+        out[k] *= scale[k]
+
+
+@njit(cache=True, error_model="numpy")
+def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h):
     """All pairs i < j with |x_i - x_j| < kappa * max(h_i, h_j), their exponentials, Omega.
 
     Particles are ordered in x, so the scan from i stops at the first j beyond
-    kappa * max(h): O(N) per step. For each pair it stores exp(-(r/h_i)^2) and
-    exp(-(r/h_j)^2), the only transcendental work of a step; each is computed
-    once per pair (once only when h_i = h_j) and reused by the rate pass.
+    kappa * max(h): O(N) per step. The pairs of particle i are pair_j[pair_start[i]:
+    pair_start[i + 1]]. For each pair it stores q^2 = (r/h)^2 and exp(-q^2) for h_i and
+    for h_j, the only transcendental work of a step, done once per pair by `exp_neg`
+    and reused by the rate pass.
 
     With variable_h it also sums the Omega_i of eq. (12), with dh/drho = -h/rho
     of eq. (11) and dW/dh = W (2 q^2 - 1)/h for the Gaussian:
         Omega_i = 1 + (1/rho_i) sum_j m_j W_ij(h_i) (2 q_i^2 - 1),  j = i included;
-    `omega` then holds the sum (`compute_rates` divides by rho and adds 1).
+    `omega` then holds the sum (`compute_rates` divides by rho and adds 1). `weights`
+    is m, or m/rho for numerics.omega = volume.
     Returns the number of pairs, or -1 when the buffers are too small.
     """
+    pair_start, pair_j, q2i, q2j, ei, ej, scratch = pairs
     n = x.size
     hmax = 0.0
     for i in range(n):
         hmax = max(hmax, h[i])
-        if len(variable_h):
-            omega[i] = -mass[i] * inv_h[i] * INV_SQRT_PI        # the j = i term
+        omega[i] = 0.0
     reach = kappa * hmax
-    capacity = pair_i.size
+    capacity = pair_j.size
     npairs = 0
     for i in range(n):
-        xi = x[i]
+        pair_start[i] = npairs
+        xi, hi, inv_hi = x[i], h[i], inv_h[i]
         for j in range(i + 1, n):
             r = x[j] - xi
             if r >= reach:
                 break
-            if r < kappa * max(h[i], h[j]):
-                if npairs == capacity:
-                    return -1
-                qi2 = (r * inv_h[i]) ** 2
-                ei = math.exp(-qi2)
-                if inv_h[j] == inv_h[i]:          # equal h (at rest, or h constant): reuse
-                    qj2 = qi2
-                    ej = ei
-                else:
-                    qj2 = (r * inv_h[j]) ** 2
-                    ej = math.exp(-qj2)
-                pair_i[npairs] = i
-                pair_j[npairs] = j
-                pair_ei[npairs] = ei
-                pair_ej[npairs] = ej
-                npairs += 1
-                if len(variable_h):
-                    omega[i] += mass[j] * ei * inv_h[i] * INV_SQRT_PI * (2.0 * qi2 - 1.0)
-                    omega[j] += mass[i] * ej * inv_h[j] * INV_SQRT_PI * (2.0 * qj2 - 1.0)
+            if npairs == capacity:
+                return -1
+            # written always, kept (npairs advanced) only inside the support: no branch
+            pair_j[npairs] = j
+            q2i[npairs] = (r * inv_hi) ** 2
+            q2j[npairs] = (r * inv_h[j]) ** 2
+            npairs += np.int64(r < kappa * max(hi, h[j]))
+    pair_start[n] = npairs
+    exp_neg(q2i, ei, scratch, npairs)
+    exp_neg(q2j, ej, scratch, npairs)
+    if len(variable_h):
+        for i in range(n):
+            total = -weights[i]                           # the j = i term: q = 0
+            for k in range(pair_start[i], pair_start[i + 1]):
+                j = pair_j[k]
+                total += weights[j] * ei[k] * (2.0 * q2i[k] - 1.0)
+                omega[j] += weights[i] * ej[k] * (2.0 * q2j[k] - 1.0) * inv_h[j] * INV_SQRT_PI
+            omega[i] += total * inv_h[i] * INV_SQRT_PI
     return npairs
 
 
-@njit(cache=True)
-def pressure_gradient(x, p, vol, npairs, pair_i, pair_j, grad, pair_ei, pair_ej, grad_p,
-                      renorm):
+@njit(cache=True, error_model="numpy")
+def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
     """Renormalised SPH gradient of p (Antuono et al. 2010), for delta-SPH:
     grad p_i = sum_j (p_j - p_i) dW_ij/dx_i V_j / sum_j (x_j - x_i) dW_ij/dx_i V_j,
     exact for linear p, also next to a free end (one-sided neighbours)."""
+    pair_start, pair_j, _, _, ei, ej, _ = pairs
     for i in range(x.size):
         grad_p[i] = 0.0
         renorm[i] = 0.0
-    for k in range(npairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        r = x[j] - x[i]
-        dwi = r * grad[i] * pair_ei[k]
-        dwj = r * grad[j] * pair_ej[k]
-        dp = p[j] - p[i]
-        grad_p[i] += dp * dwi * vol[j]
-        grad_p[j] += dp * dwj * vol[i]
-        renorm[i] += r * dwi * vol[j]
-        renorm[j] += r * dwj * vol[i]
+    for i in range(x.size):
+        for k in range(pair_start[i], pair_start[i + 1]):
+            j = pair_j[k]
+            r = x[j] - x[i]
+            dwi = r * grad[i] * ei[k]
+            dwj = r * grad[j] * ej[k]
+            dp = p[j] - p[i]
+            grad_p[i] += dp * dwi * vol[j]
+            grad_p[j] += dp * dwj * vol[i]
+            renorm[i] += r * dwi * vol[j]
+            renorm[j] += r * dwj * vol[i]
     for i in range(x.size):
         grad_p[i] = grad_p[i] / renorm[i] if renorm[i] > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
-               grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
-               pair_ej, drho, du, viscosity, mass_flux, delta_diffusion):
+               grad_p, renorm, alpha_u, beta, alpha_rho, pairs, drho, du, viscosity,
+               mass_flux, delta_diffusion):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
     Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
@@ -127,67 +162,75 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
     subtracted (with the mass of the other particle) from j, so total momentum
     is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
     r_ij = sign(x_i - x_j) = -1 and dW_ij(h)/dx_i = 2 r / h^2 W(r, h).
+    The terms of i are summed in registers over its pairs (j > i) and added once: the
+    rates of i are complete then, since its pairs with j < i came before.
 
     The dissipative density term: `mass_flux` the paper's (23) (also the `volume` form,
     which `compute_rates` follows with `relax_to_spacing_density`), or `delta_diffusion`
     the delta-SPH term in pressure form (see below).
     """
+    pair_start, pair_j, _, _, ei, ej, _ = pairs
     for i in range(x.size):
         drho[i] = 0.0
         du[i] = 0.0
     if len(delta_diffusion):
-        pressure_gradient(x, p, vol, npairs, pair_i, pair_j, grad, pair_ei, pair_ej,
-                          grad_p, renorm)
-    for k in range(npairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        r = x[j] - x[i]
-        dwi = r * grad[i] * pair_ei[k]            # dW_ij(h_i)/dx_i
-        dwj = r * grad[j] * pair_ej[k]            # dW_ij(h_j)/dx_i
-        du_ij = u[i] - u[j]
-        # (13): continuity with the Omega correction
-        drho[i] += cont[i] * vol[j] * du_ij * dwi
-        drho[j] += cont[j] * vol[i] * du_ij * dwj
-        # (14): momentum, symmetric in the two smoothing lengths
-        f = (p_omega[i] * dwi + p_omega[j] * dwj) * inv_rho[i] * inv_rho[j]
-        du[i] -= mass[j] * f
-        du[j] += mass[i] * f
-        if len(viscosity) or len(mass_flux):
-            # r_ij * mean dW/dx_i, eq. (21): negative for every pair
-            rdw = -0.5 * (dwi + dwj)
-            w = -du_ij                            # w_ij = (u_i - u_j) r_ij
-            vsig = 0.5 * (sound[i] + sound[j] - beta * min(0.0, w))
-            if len(viscosity):
-                # (22): only approaching pairs (w_ij < 0), Monaghan (1997)
-                if w < 0.0:
-                    q = alpha_u * vsig * 2.0 / (rho[i] + rho[j]) * du_ij * rdw
-                    du[i] += mass[j] * q
-                    du[j] -= mass[i] * q
-            if len(mass_flux):
-                # (23), final form: a flux driven by the pressure difference
-                g = alpha_rho * (p[i] - p[j]) / vsig * rdw
-                drho[i] += vol[j] * g
-                drho[j] -= vol[i] * g
-        if len(delta_diffusion):
-            # delta-SPH (Molteni & Colagrossi 2009, Antuono et al. 2010) diffusing p, not
-            # rho: delta h c sum_j psi_ij dW_ij/dx_i V_j with
-            # psi_ij = 2 [(p_j - p_i) - (grad p_i + grad p_j)/2 (x_j - x_i)] / (x_j - x_i),
-            # turned into a density rate by drho = Ca dp. Zero where p is linear in x, so
-            # a density jump at equal pressure stays put.
-            jump = p[j] - p[i] - 0.5 * (grad_p[i] + grad_p[j]) * r
-            b = alpha_rho * (h[i] + h[j]) * 0.25 * (sound[i] + sound[j]) * (
-                grad[i] * pair_ei[k] + grad[j] * pair_ej[k]) * jump
-            drho[i] += vol[j] * b / inv_ca[i]
-            drho[j] -= vol[i] * b / inv_ca[j]
+        pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm)
+    for i in range(x.size):
+        drho_i = 0.0
+        du_i = 0.0
+        for k in range(pair_start[i], pair_start[i + 1]):
+            j = pair_j[k]
+            r = x[j] - x[i]
+            dwi = r * grad[i] * ei[k]                 # dW_ij(h_i)/dx_i
+            dwj = r * grad[j] * ej[k]                 # dW_ij(h_j)/dx_i
+            du_ij = u[i] - u[j]
+            # (13): continuity with the Omega correction
+            drho_i += cont[i] * vol[j] * du_ij * dwi
+            drho_j = cont[j] * vol[i] * du_ij * dwj
+            # (14): momentum, symmetric in the two smoothing lengths
+            f = (p_omega[i] * dwi + p_omega[j] * dwj) * inv_rho[i] * inv_rho[j]
+            du_i -= mass[j] * f
+            du_j = mass[i] * f
+            if len(viscosity) or len(mass_flux):
+                # r_ij * mean dW/dx_i, eq. (21): negative for every pair
+                rdw = -0.5 * (dwi + dwj)
+                w = -du_ij                            # w_ij = (u_i - u_j) r_ij
+                vsig = 0.5 * (sound[i] + sound[j] - beta * min(0.0, w))
+                if len(viscosity):
+                    # (22): only approaching pairs (w_ij < 0), Monaghan (1997)
+                    if w < 0.0:
+                        q = alpha_u * vsig * 2.0 / (rho[i] + rho[j]) * du_ij * rdw
+                        du_i += mass[j] * q
+                        du_j -= mass[i] * q
+                if len(mass_flux):
+                    # (23), final form: a flux driven by the pressure difference
+                    g = alpha_rho * (p[i] - p[j]) / vsig * rdw
+                    drho_i += vol[j] * g
+                    drho_j -= vol[i] * g
+            if len(delta_diffusion):
+                # delta-SPH (Molteni & Colagrossi 2009, Antuono et al. 2010) diffusing p,
+                # not rho: delta h c sum_j psi_ij dW_ij/dx_i V_j with
+                # psi_ij = 2 [(p_j - p_i) - (grad p_i + grad p_j)/2 (x_j - x_i)] / (x_j - x_i),
+                # turned into a density rate by drho = Ca dp. Zero where p is linear in x,
+                # so a density jump at equal pressure stays put.
+                jump = p[j] - p[i] - 0.5 * (grad_p[i] + grad_p[j]) * r
+                b = alpha_rho * (h[i] + h[j]) * 0.25 * (sound[i] + sound[j]) * (
+                    grad[i] * ei[k] + grad[j] * ej[k]) * jump
+                drho_i += vol[j] * b / inv_ca[i]
+                drho_j -= vol[i] * b / inv_ca[j]
+            drho[j] += drho_j
+            du[j] += du_j
+        drho[i] += drho_i
+        du[i] += du_i
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
                   alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux,
                   spacing_relaxation, delta_diffusion, omega_volume):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
-    `pairs` = (pair_i, pair_j, pair_ei, pair_ej) buffers; `work` = ten arrays of
+    `pairs` = the buffers of `new_pair_buffers`; `work` = ten arrays of
     length N, filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
     p/Omega, and (delta_diffusion only) grad p and its renormalisation.
     With variable_h off, h is left as given and Omega = 1. With `omega_volume` Omega sums
@@ -196,7 +239,6 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
     heavy side next to a large density jump (numerics.omega = volume).
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
-    pair_i, pair_j, pair_ei, pair_ej = pairs
     p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm = work
     n = x.size
     for i in range(n):
@@ -208,8 +250,7 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = mass[i] * inv_rho[i]
     weights = vol if len(omega_volume) else mass
-    npairs = build_pairs(x, h, inv_h, kappa, weights, pair_i, pair_j, pair_ei, pair_ej, omega,
-                         variable_h)
+    npairs = build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h)
     if npairs < 0:
         return npairs
     for i in range(n):
@@ -220,14 +261,14 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
         cont[i] = rho[i] / omega[i]
         p_omega[i] = p[i] / omega[i]
     pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
-               grad_p, renorm, alpha_u, beta, alpha_rho, npairs, pair_i, pair_j, pair_ei,
-               pair_ej, drho, du, viscosity, mass_flux, delta_diffusion)
+               grad_p, renorm, alpha_u, beta, alpha_rho, pairs, drho, du, viscosity, mass_flux,
+               delta_diffusion)
     if len(spacing_relaxation):
         relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho)
     return npairs
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho):
     """The `volume` form: D rho_i/Dt += f_i alpha_rho (c_i/h_i) (m_i/V_i - rho_i).
 
@@ -267,7 +308,7 @@ def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, dr
         drho[i] += weight * alpha_rho * sound[i] / h[i] * (mass[i] / volume - rho[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def check_particle(x, rho, u, h, i):
     """The first stability criterion particle i violates (STATUS_OK when none)."""
     if not (math.isfinite(x[i]) and math.isfinite(rho[i]) and math.isfinite(u[i])
@@ -282,7 +323,7 @@ def check_particle(x, rho, u, h, i):
     return STATUS_OK
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def state_is_sound(x, rho, u, h):
     """True when no particle violates a stability criterion (branch-free, fast)."""
     ok = True
@@ -295,7 +336,7 @@ def state_is_sound(x, rho, u, h):
     return ok
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
             pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux,

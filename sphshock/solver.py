@@ -136,8 +136,7 @@ class _State:
         self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
 
     def allocate_pairs(self, capacity: int) -> None:
-        self.pairs = (np.empty(capacity, np.int64), np.empty(capacity, np.int64),
-                      np.empty(capacity), np.empty(capacity))    # i, j, exp(-q_i^2), exp(-q_j^2)
+        self.pairs = kernels.new_pair_buffers(self.x.size, capacity)
 
     def synchronised(self, plan: EffectsPlan, eta: float) -> dict:
         """(rho, u)^k from the half step and the last rates, as in eq. (19c)."""
@@ -160,8 +159,7 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
     drho, du = np.zeros(n), np.zeros(n)
     capacity = n * 16
     while True:
-        pairs = (np.empty(capacity, np.int64), np.empty(capacity, np.int64),
-                 np.empty(capacity), np.empty(capacity))
+        pairs = kernels.new_pair_buffers(n, capacity)
         npairs = kernels.compute_rates(
             np.asarray(x, float), np.asarray(u, float), np.asarray(rho, float), h,
             np.asarray(mass, float), np.asarray(rho0, float), 1.0 / np.asarray(Ca, float),
@@ -264,7 +262,7 @@ def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, in
             state.dt_prev = dt
         if status != -1:
             return total, status, bad
-        state.allocate_pairs(2 * state.pairs[0].size)
+        state.allocate_pairs(2 * state.pairs[1].size)
 
 
 def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, step) -> dict:

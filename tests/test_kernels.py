@@ -19,6 +19,19 @@ def test_gaussian_integrates_to_one_and_peaks_at_one_over_h_sqrt_pi():
     assert kernels.gaussian(0.0, h) == pytest.approx(1 / (h * math.sqrt(math.pi)), rel=1e-15)
 
 
+def test_vectorised_exp_matches_libm_to_a_few_ulp_over_the_whole_range():
+    """kernels.exp_neg replaces math.exp in the pair scan; the kernel needs exp(-q^2)
+    for q^2 from 0 (r = 0) to far beyond the support (h_j >> h_i at a density jump)."""
+    q2 = np.concatenate([np.linspace(0.0, 40.0, 200001), np.geomspace(40.0, 690.0, 5001),
+                         [0.0, 1e-300, 5e-324, np.log(2.0) / 2, 16.0, 700.0]])
+    out = np.empty_like(q2)
+    kernels.exp_neg(q2, out, np.empty(q2.size, np.int64), q2.size)
+    assert np.abs(out / np.exp(-q2) - 1.0).max() <= 4 * np.finfo(float).eps
+    beyond = np.array([700.0, 800.0, 1e6, np.inf])
+    kernels.exp_neg(beyond, out, np.empty(4, np.int64), 4)
+    assert np.all(out[:4] == out[0]) and 0.0 < out[0] < 1e-300     # W = 0 for the rates
+
+
 def test_truncation_at_kappa_4_drops_less_than_e_minus_16():
     h = 1.0
     tail, _ = quad(lambda r: kernels.gaussian(r, h), 4 * h, 40 * h)
@@ -109,8 +122,8 @@ def test_uniform_state_at_rest_does_not_move():
 def test_pair_buffer_overflow_is_reported_not_written_past():
     x, u, rho, mass, rho0, Ca = random_state(n=30)
     h = 1.2 * mass / rho
-    tiny = (np.empty(3, np.int64), np.empty(3, np.int64), np.empty(3), np.empty(3))
-    npairs = kernels.build_pairs(x, h, 1 / h, 4.0, mass, *tiny, np.zeros(30), kernels.ON)
+    tiny = kernels.new_pair_buffers(30, 3)
+    npairs = kernels.build_pairs(x, h, 1 / h, 4.0, mass, tiny, np.zeros(30), kernels.ON)
     assert npairs == -1
 
 

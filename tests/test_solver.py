@@ -7,6 +7,8 @@ from sphshock.effects import plan_effects
 from sphshock.scene import load_scene
 from sphshock.solver import make_particles, run
 
+from conftest import cached_run
+
 
 def state_at(result, t):
     return result.states[result.times.index(t)]
@@ -42,6 +44,38 @@ def contact_spread(result, t, particles, quantity):
     state = state_at(result, t)
     values = state[quantity][particles]
     return values.max() - values.min()
+
+
+def spacing_offset(result, t=0.1, x_range=(0.49, 0.53)):
+    """Mean of rho / (m / spacing) - 1 between the reflected shock and the gamma|alpha
+    contact (more than 8 h from both at t = 0.1), spacing = (x_(i+1) - x_(i-1)) / 2."""
+    state = state_at(result, t)
+    x, rho = state["x"], state["rho"]
+    spacing_density = result.particles.mass[1:-1] / (0.5 * (x[2:] - x[:-2]))
+    inside = (x[1:-1] > x_range[0]) & (x[1:-1] < x_range[1])
+    return float(np.mean(rho[1:-1][inside] / spacing_density[inside] - 1.0))
+
+
+def test_evolved_density_matches_the_spacing_only_with_the_omega_of_13(paper_runs):
+    """Why the alpha_rho = 0 plateau reads low, with no mass flux at all.
+
+    (13) sums volumes, rho_i sum_j (m_j/rho_j) u_ij dW_ij(h_i)/dx_i, but the grad-h factor
+    of (12) sums masses over rho_i: (1/rho_i) sum_j m_j W_ij (2 q^2 - 1). The two agree at
+    uniform density; inside the shock, where rho varies across the kernel, they differ at
+    first order in the gradient, and the evolved rho leaves the shock below the density the
+    particle spacing implies (m / spacing, which mass conservation fixes). Omega summed over
+    volumes, as (13) is (numerics.omega = volume), keeps the two together.
+    Measured at n_l = 400: -0.16% with eq. (12), -0.009% with the volume Omega; the
+    plateau mean then reads rho -0.09%, p -0.23% against -0.24%, -0.61%.
+    """
+    volume = cached_run("zisis2013", "numerics.alpha_rho=0.0", "numerics.omega=volume")
+    paper = spacing_offset(paper_runs[0.0])
+    consistent = spacing_offset(volume)
+    print(f"rho / spacing density - 1: Omega of (12) {paper:+.3%}, of volumes {consistent:+.3%}")
+    assert paper < -0.001
+    assert abs(consistent) < 0.0003
+    rho, p, _ = first_plateau_means(volume)
+    assert abs(rho / 1.640 - 1) <= 0.003 and abs(p / 0.640 - 1) <= 0.006
 
 
 def test_mass_flux_removes_interface_oscillations(paper_runs):
@@ -129,7 +163,9 @@ def test_paper_first_plateau_at_t_0_1(paper_runs):
     Measured (n_l = 400): alpha_rho = 0: rho -0.24%, p -0.61%; alpha_rho = 0.4: rho -0.82%,
     p -2.09% (the mass-flux bias of SPEC.md). With p = rho - 1 a density error becomes
     rho/(rho - 1) = 2.56 times larger in p, so the rho bound of 0.3% allows p 0.77%; the p
-    bound below is the measured value with slack, not the 0.6% first asked for.
+    bound below is the measured value with slack, not the 0.6% first asked for. Most of
+    the alpha_rho = 0 error is eq. (12)'s Omega, which does not match (13): see
+    `test_evolved_density_matches_the_spacing_only_with_the_omega_of_13`.
     """
     for alpha, (rho_tol, p_tol) in {0.0: (0.003, 0.0065), 0.4: (0.015, 0.03)}.items():
         rho, p, exact = first_plateau_means(paper_runs[alpha])

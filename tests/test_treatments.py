@@ -13,7 +13,7 @@ import pytest
 
 from conftest import cached_run
 from sphshock.effects import plan_effects
-from sphshock.scene import Numerics, load_scene
+from sphshock.scene import load_scene
 from sphshock.solver import evaluate_rates, make_particles
 from test_solver import contact_spread, first_plateau_means
 
