@@ -48,6 +48,11 @@ LN2_LO = 1.90821492927058770002e-10
 EXP_TAYLOR = tuple(1.0 / math.factorial(k) for k in range(12, -1, -1))
 
 
+def new_work_arrays(n: int) -> tuple:
+    """The per-particle work arrays of `compute_rates`, for n particles."""
+    return tuple(np.zeros(n) for _ in range(11))
+
+
 def new_pair_buffers(n: int, capacity: int) -> tuple:
     """The pair buffers `build_pairs` fills, for n particles and up to `capacity` pairs:
     (pair_start, pair_j, q_i^2, q_j^2, exp(-q_i^2), exp(-q_j^2), scratch)."""
@@ -230,16 +235,17 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
                   spacing_relaxation, delta_diffusion, omega_volume):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
-    `pairs` = the buffers of `new_pair_buffers`; `work` = ten arrays of
-    length N, filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
-    p/Omega, and (delta_diffusion only) grad p and its renormalisation.
+    `pairs` = the buffers of `new_pair_buffers`; `work` = the arrays of `new_work_arrays`
+    (length N), filled here: p, Omega, 1/h, 2/(h^3 sqrt(pi)), 1/rho, m/rho, rho/Omega,
+    p/Omega; grad p and its renormalisation (delta_diffusion only); the distance to the
+    nearest material interface (spacing_relaxation only).
     With variable_h off, h is left as given and Omega = 1. With `omega_volume` Omega sums
     volumes, Omega_i = 1 + sum_j (m_j/rho_j) W_ij(h_i) (2 q^2 - 1), instead of masses over
     rho_i (eq. 12): the same in one material at uniform density, but not dominated by the
     heavy side next to a large density jump (numerics.omega = volume).
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
-    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm = work
+    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, distance = work
     n = x.size
     for i in range(n):
         if len(variable_h):
@@ -264,12 +270,13 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
                grad_p, renorm, alpha_u, beta, alpha_rho, pairs, drho, du, viscosity, mass_flux,
                delta_diffusion)
     if len(spacing_relaxation):
-        relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho)
+        relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance,
+                                 drho)
     return npairs
 
 
 @njit(cache=True, error_model="numpy")
-def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, drho):
+def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance, drho):
     """The `volume` form: D rho_i/Dt += f_i alpha_rho (c_i/h_i) (m_i/V_i - rho_i).
 
     In 1D a particle's volume is known from its neighbours: V_i = (x_{i+1} - x_{i-1})/2
@@ -284,7 +291,6 @@ def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, dr
     if n < 2:
         return
     # distance to the nearest material interface (midway between unlike neighbours)
-    distance = np.full(n, np.inf)
     last = -np.inf
     for i in range(n):
         if i > 0 and (rho0[i - 1] != rho0[i] or inv_ca[i - 1] != inv_ca[i]):

@@ -130,7 +130,7 @@ class _State:
         self.rho = particles.rho.copy()
         self.u = particles.u.copy()
         self.h = num.eta * particles.mass / particles.rho
-        self.work = tuple(np.zeros(n) for _ in range(10))    # see kernels.compute_rates
+        self.work = kernels.new_work_arrays(n)
         self.drho = np.zeros(n)
         self.du = np.zeros(n)
         self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
@@ -155,7 +155,7 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
     """
     n = x.size
     h = np.array(h if h is not None else numerics.eta * mass / rho, dtype=float)
-    work = tuple(np.zeros(n) for _ in range(10))
+    work = kernels.new_work_arrays(n)
     drho, du = np.zeros(n), np.zeros(n)
     capacity = n * 16
     while True:
