@@ -23,10 +23,13 @@ every output time:
                particle's length), rho relative to the exact rho, u over u_scale, p over
                p_scale:  L1_f = sum V_i |f_i - f_exact(x_i)| / s_f,i / sum V_i.
 
-Normalisation. Relative errors divide by the exact value, except where it vanishes
-(|exact| < 1e-6 of the scale: a layer at rest, a pressure-free state): then u is
-divided by u_scale = |u_impact| and p by p_scale = the impact plateau pressure (the p*
-of the Riemann problem at t = 0). The denominators used are in the columns scale_*.
+Normalisation. Relative errors divide by the exact value, except where it is small
+(|exact| < SMALL_FRACTION = 1 % of the scale: a layer at rest, a state released to nearly
+zero pressure by a free surface or through a soft layer): then u is divided by
+u_scale = |u_impact| and p by p_scale = the impact plateau pressure (the p* of the Riemann
+problem at t = 0). Dividing by such a small exact value would turn pressure noise of a
+fraction of a per cent of the impact pressure into relative errors of 30 to 100. The
+denominators used are in the columns scale_*.
 
 Comparison points. Each particle is compared with the exact solution of its own layer
 (the exact state is sampled inside the layer's current extent), so a particle just across
@@ -53,7 +56,7 @@ from .exact import ExactSolution, exact_solutions, level_crossings
 from .io import atomic_output
 from .scene import Scene, scene_from_dict
 
-ZERO_FRACTION = 1e-6
+SMALL_FRACTION = 0.01
 # An interface is not measured for oscillations while a wave crosses it: the exact p varies
 # by more than this fraction of the contact pressure near it.
 WAVE_FRACTION = 0.02
@@ -137,7 +140,7 @@ def particle_layers(ds: xr.Dataset, scene: Scene) -> np.ndarray:
 
 
 def _scale(value: float, scale: float) -> float:
-    return abs(value) if abs(value) >= ZERO_FRACTION * scale else scale
+    return abs(value) if abs(value) >= SMALL_FRACTION * scale else scale
 
 
 def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, osc_h) -> list:

@@ -192,6 +192,27 @@ def test_profile_l1_of_uniform_offsets():
     assert rest["u_mean_rel_error"].item() == pytest.approx(0.003, rel=1e-9)
 
 
+def test_a_nearly_pressure_free_plateau_is_measured_against_the_impact_pressure():
+    """A very soft beta (impedance 0.004 of alpha's) takes p = 0.0051 from the shock, 0.8 %
+    of the impact pressure: an error of 0.001 there is 0.16 % of p*, not 20 % of 0.0051."""
+    overrides = ["materials.beta.rho0=0.002", "materials.beta.Ca=0.25"]
+    sol = exact_solution(load_scene("bilayer", overrides), 0.2)
+    weak = next(pl for pl in sol.plateaus if pl.material == "beta" and pl.p > 0)
+    strong = next(pl for pl in sol.plateaus if pl.material == "gamma" and pl.p > 0)
+    assert 0 < weak.p < 0.01 * sol.p_scale < strong.p
+
+    def perturb(t, X, layer, f):
+        f["p"] += 0.001
+
+    table = error_table(synthetic_run("bilayer", [0.2], overrides, perturb=perturb))
+    weak_row = rows(table, "plateau", x_left=weak.x_left)
+    strong_row = rows(table, "plateau", x_left=strong.x_left)
+    assert weak_row["scale_p"].item() == sol.p_scale
+    assert weak_row["p_mean_rel_error"].item() == pytest.approx(0.001 / sol.p_scale, rel=1e-6)
+    assert strong_row["scale_p"].item() == pytest.approx(strong.p, rel=1e-12)
+    assert strong_row["p_mean_rel_error"].item() == pytest.approx(0.001 / strong.p, rel=1e-6)
+
+
 def test_after_valid_until_the_reference_is_used():
     ds = synthetic_run("zisis2013", [0.1], perturb=None)
     ds = ds.assign_coords(time=[0.35])                 # pretend the state is at t = 0.35
