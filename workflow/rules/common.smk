@@ -12,12 +12,15 @@ envvars:
 
 import importlib.util
 import os
+import re
 import shlex
 import sys
 
 from snakemake.exceptions import WorkflowError
 
 from sphshock.effects import MASS_FLUX_FORMS
+from sphshock.stability import STABILITY_DIR
+from sphshock.treatments import TREATMENTS_DIR
 from sphshock.study import (AXES, NUMBER_PATTERN, Study, StudyError, module_sources,
                             path_pattern, run_sources, BENCHMARK_DIR, LOG_DIR, RUN_DIR)
 
@@ -44,7 +47,6 @@ RUN_BENCHMARK = path_pattern(BENCHMARK_DIR, ".tsv")
 CASES_TABLE = "results/cases.tsv"
 SUMMARY_NC = "results/summary.nc"
 SUMMARY_CSV = "results/summary.csv"
-SUMMARY_PARTS = "results/summary"
 FIGURES = "results/figures"
 
 
@@ -55,6 +57,7 @@ wildcard_constraints:
     impedance_ratio=NUMBER_PATTERN,
     alpha_rho=NUMBER_PATTERN,
     mass_flux_form="|".join(MASS_FLUX_FORMS),
+    study_dir="|".join(re.escape(d) for d in ("results", STABILITY_DIR, TREATMENTS_DIR)),
 
 
 def case_of(wildcards):
@@ -78,16 +81,30 @@ def study_layouts(study=None):
     return [name for name in study.layout_names if name in used]
 
 
-def layout_runs(layout):
-    return [case.run_path for case in STUDY.select(layout=layout)]
+# study directory -> (study, the config section whose reference_cells it may set)
+SUMMARIZED = {"results": (STUDY, "summary")}
 
 
-def layout_benchmarks(layout):
-    return [case.benchmark_path for case in STUDY.select(layout=layout)]
+def summarized(wildcards):
+    try:
+        return SUMMARIZED[wildcards.study_dir][0]
+    except KeyError:
+        raise WorkflowError(f"{wildcards.study_dir}/: no study of this config is summarised "
+                            "there (is its config section missing?)")
 
 
-def reference_cells_option():
-    cells = config["summary"].get("reference_cells")
+def summarized_layouts(wildcards):
+    return study_layouts(summarized(wildcards))
+
+
+def summarized_reference_option(wildcards):
+    return reference_cells_option(SUMMARIZED[wildcards.study_dir][1])
+
+
+def reference_cells_option(section="summary"):
+    """--reference-cells of the config section, else of `summary:`, else none."""
+    cells = (config.get(section) or {}).get("reference_cells") or config["summary"].get(
+        "reference_cells")
     return f"--reference-cells {int(cells)}" if cells else ""
 
 

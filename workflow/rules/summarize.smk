@@ -1,6 +1,10 @@
-# Aggregation: every case's run, benchmark and error table -> results/summary.nc and .csv.
-# One summary per layout (they run in parallel; the exact solution of a scene is computed
-# once per process for all its alpha_rho), then one merge.
+# Aggregation: every case's run, benchmark and error table -> DIR/summary.nc and .csv, for
+# each study summarised this way (by its directory DIR, the wildcard study_dir): the main
+# sweep (results/) and, when configured, the stability map and the interface treatments
+# (stability.smk and treatments.smk add theirs to SUMMARIZED). One summary per layout
+# (they run in parallel; the exact solution of a scene is computed once per process for all
+# its alpha_rho), then one merge:
+#   DIR/summary/cases/layout~L.tsv -> DIR/summary/layout~L.{nc,csv} -> DIR/summary.{nc,csv}
 
 
 localrules:
@@ -23,18 +27,6 @@ rule case_table:
         STUDY.write_case_table(output[0], log=log[0])
 
 
-rule case_table_layout:
-    """The cases of one layout: a change elsewhere in the grid leaves it (and its summary) be."""
-    output:
-        f"{SUMMARY_PARTS}/cases/layout~{{layout}}.tsv",
-    params:
-        cases=lambda wildcards: STUDY.case_digest(wildcards.layout),
-    log:
-        "logs/case_table/layout~{layout}.log",
-    run:
-        STUDY.write_case_table(output[0], log=log[0], layout=wildcards.layout)
-
-
 rule warm_exact_cache:
     """Compile the Numba kernels of sphshock.exact once, before the parallel summaries."""
     input:
@@ -47,22 +39,36 @@ rule warm_exact_cache:
         "python -m sphshock.study warm-exact --out {output} > {log} 2>&1"
 
 
+rule case_table_layout:
+    """The cases of one layout: a change elsewhere in the grid leaves it (and its summary) be."""
+    output:
+        "{study_dir}/summary/cases/layout~{layout}.tsv",
+    params:
+        cases=lambda wildcards: summarized(wildcards).case_digest(wildcards.layout),
+    log:
+        "logs/case_table/{study_dir}/layout~{layout}.log",
+    run:
+        summarized(wildcards).write_case_table(output[0], log=log[0], layout=wildcards.layout)
+
+
 rule summarize_layout:
     """Runs, benchmarks and error tables of one layout -> one partial summary."""
     input:
         warm=rules.warm_exact_cache.output if HAVE_ERRORS else [],
-        cases=f"{SUMMARY_PARTS}/cases/layout~{{layout}}.tsv",
-        runs=lambda wildcards: layout_runs(wildcards.layout),
-        benchmarks=lambda wildcards: layout_benchmarks(wildcards.layout),
+        cases="{study_dir}/summary/cases/layout~{layout}.tsv",
+        runs=lambda wildcards: [case.run_path for case in
+                                summarized(wildcards).select(layout=wildcards.layout)],
+        benchmarks=lambda wildcards: [case.benchmark_path for case in
+                                      summarized(wildcards).select(layout=wildcards.layout)],
         code=SUMMARY_SOURCES,
     output:
-        nc=f"{SUMMARY_PARTS}/layout~{{layout}}.nc",
-        csv=f"{SUMMARY_PARTS}/layout~{{layout}}.csv",
+        nc="{study_dir}/summary/layout~{layout}.nc",
+        csv="{study_dir}/summary/layout~{layout}.csv",
     params:
         margin_h=config["summary"]["margin_h"],
-        reference=reference_cells_option(),
+        reference=lambda wildcards: summarized_reference_option(wildcards),
     log:
-        "logs/summarize/layout~{layout}.log",
+        "logs/summarize/{study_dir}/layout~{layout}.log",
     shell:
         "python -m sphshock.summary {input.cases} "
         "--out {output.nc} --csv {output.csv} --margin-h {params.margin_h} {params.reference} "
@@ -70,16 +76,20 @@ rule summarize_layout:
 
 
 rule summarize:
-    """All layouts' summaries -> results/summary.nc (grid axes as dimensions) and a tidy CSV."""
+    """All layouts' summaries -> DIR/summary.nc (grid axes as dimensions) and a tidy CSV."""
     input:
-        nc=expand(f"{SUMMARY_PARTS}/layout~{{layout}}.nc", layout=study_layouts()),
-        csv=expand(f"{SUMMARY_PARTS}/layout~{{layout}}.csv", layout=study_layouts()),
+        nc=lambda wildcards: expand("{study_dir}/summary/layout~{layout}.nc",
+                                    study_dir=wildcards.study_dir,
+                                    layout=summarized_layouts(wildcards)),
+        csv=lambda wildcards: expand("{study_dir}/summary/layout~{layout}.csv",
+                                     study_dir=wildcards.study_dir,
+                                     layout=summarized_layouts(wildcards)),
         code=SUMMARY_SOURCES,
     output:
-        nc=SUMMARY_NC,
-        csv=SUMMARY_CSV,
+        nc="{study_dir}/summary.nc",
+        csv="{study_dir}/summary.csv",
     log:
-        "logs/summarize/merge.log",
+        "logs/summarize/{study_dir}/merge.log",
     shell:
         "python -m sphshock.summary --merge {input.nc} --out {output.nc} --csv {output.csv} "
         "> {log} 2>&1"
