@@ -792,8 +792,8 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
     per alpha_rho with n_per_length at each point, the fitted order in the legend, the
     Pareto front and (in the target measure's column) the thresholds with the cheapest
     setting that reaches each."""
-    from .summary_figures import _pyplot, _save
-    plt = _pyplot()
+    from .plotting import pyplot, save_figure
+    plt = pyplot()
     scenes, alphas = list(ds["scene"].values), list(ds["alpha_rho"].values)
     target = ds.attrs.get("target_measure", "plateau_mean")
     cost = ds.attrs.get("cost_measure", "wall_seconds")
@@ -868,14 +868,14 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
         "the plateaus beside interfaces; dashed: the error thresholds; the star: the cheapest "
         "setting that reaches one", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def cost_figure(ds: xr.Dataset, path) -> Path:
     """Solver wall and CPU time, job wall time and throughput against n_per_length, with the
     fitted exponents."""
-    from .summary_figures import _pyplot, _save
-    plt = _pyplot()
+    from .plotting import pyplot, save_figure
+    plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(13, 10))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     styles = ["-", "--", ":", "-."]
@@ -920,15 +920,16 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
                  "factor), one core per run\nwall time includes waiting for a core on a "
                  "shared machine; CPU time does not", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max", "l1",
                                                    "oscillation")) -> Path:
     """Per variant: solver CPU time with each effect off relative to all on (wall time
     marked), and the errors."""
-    from .summary_figures import UNSTABLE_COLOR, _pyplot, _save
-    plt = _pyplot()
+    from .plotting import pyplot, save_figure
+    from .summary_figures import UNSTABLE_COLOR
+    plt = pyplot()
     variants = list(ds["variant"].values)
     offs = list(ds["off"].values)
     ns = list(ds["effect_n_per_length"].values)
@@ -994,7 +995,7 @@ def effects_figure(ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max"
                  "unstable; it stopped there)" + (f"; times: the fastest of {repeats} runs"
                                                   if repeats > 1 else ""), fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --- command line ------------------------------------------------------------------------------

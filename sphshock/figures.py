@@ -7,16 +7,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
+from .errors import run_scene
+from .exact import exact_solutions, wave_pattern
+from .plotting import pyplot, save_figure
 
-from .errors import run_scene  # noqa: E402
-from .exact import exact_solutions, wave_pattern  # noqa: E402
-from .io import atomic_output  # noqa: E402
+plt = pyplot()
 
 SQRT_PI = np.sqrt(np.pi)
 _LABELS = {"rho": "density", "p": "pressure", "u": "velocity"}
@@ -91,7 +89,7 @@ def profile_figure(ds: xr.Dataset, times=None, path: str | Path = "profiles.png"
             ax.grid(alpha=0.3)
             if col == 0:
                 ax.legend(fontsize=8, loc="best")
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
 def wave_diagram(scene, path: str | Path = "waves.png", t_end: float | None = None, *,
@@ -123,7 +121,7 @@ def wave_diagram(scene, path: str | Path = "waves.png", t_end: float | None = No
                  f"{pattern.valid_until:.4g})", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
 def _exact_grid(scene, sol, grid: np.ndarray) -> np.ndarray:
@@ -134,13 +132,3 @@ def _exact_grid(scene, sol, grid: np.ndarray) -> np.ndarray:
     eps = 1e-9 * max(1.0, float(np.max(np.abs(grid))))
     extra = np.concatenate([np.asarray(edges) - eps, np.asarray(edges) + eps]) if edges else []
     return np.unique(np.concatenate([grid, extra]))
-
-
-def _save(fig, path, dpi) -> Path:
-    path = Path(path)
-    try:
-        with atomic_output(path, suffix=path.suffix) as tmp:
-            fig.savefig(tmp, dpi=dpi)
-    finally:
-        plt.close(fig)
-    return path

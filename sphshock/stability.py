@@ -251,8 +251,8 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
     """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
     other resolutions below, for the Ca ratios run there); cells coloured by category,
     unstable cells with the time the run stopped."""
-    from .summary_figures import _pyplot, _save
-    plt = _pyplot()
+    from .plotting import pyplot, save_figure
+    plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
     n_map = int(n_per_length or table["n_per_length"].value_counts().idxmax())
@@ -318,7 +318,7 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
     fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
                  "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --- command line -------------------------------------------------------------------------------

@@ -481,9 +481,9 @@ def warm_numba_cache(out: str | Path | None = None, forms=("paper",)) -> dict:
     (or a warm-up and a job started by hand) never write the cache together.
     """
     import time
-    from . import kernels
     from .effects import EffectsPlan
-    from .solver import warm_up
+    from .scene import Numerics
+    from .solver import kernel_flags, warm_up
     timings = {}
     start = time.perf_counter()
     for variable_h, viscosity, form in itertools.product(
@@ -492,7 +492,7 @@ def warm_numba_cache(out: str | Path | None = None, forms=("paper",)) -> dict:
                            mass_flux_form=form or "paper")
         name = (f"variable_h={'on' if variable_h else 'off'},"
                 f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}")
-        timings[name] = warm_up(plan.kernel_flags() + (kernels.OFF,))   # numerics.omega=mass
+        timings[name] = warm_up(kernel_flags(plan, Numerics()))    # the default numerics
     report = {"total_seconds": time.perf_counter() - start, "variants": timings}
     if out:
         # the flag file holds no timings: re-making it gives the same bytes (Snakemake

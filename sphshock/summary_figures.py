@@ -21,9 +21,7 @@ Everything is non-dimensional except times of computation (seconds). Run as
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -31,38 +29,11 @@ import numpy as np
 import xarray as xr
 
 from .io import read_netcdf
+from .plotting import legend_below, pyplot, save_figure
 from .study import AXES, parse_stem
 
 ND = "non-dimensional"
 UNSTABLE_COLOR = "#c0392b"
-
-
-def _pyplot():
-    if not os.environ.get("MPLCONFIGDIR"):
-        home = Path.home() / ".config" / "matplotlib"
-        try:
-            home.mkdir(parents=True, exist_ok=True)
-            writable = os.access(home, os.W_OK)
-        except OSError:
-            writable = False
-        if not writable:
-            os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="mpl-")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path) -> Path:
-    """Save to a temporary file beside `path`, then rename (no half-written PNG)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, path)
-    import matplotlib.pyplot as plt
-    plt.close(fig)
-    return path
 
 
 def _fmt(value) -> str:
@@ -195,7 +166,7 @@ def _material_label(ca: float, z: float, short: bool = False) -> str:
 def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
                         measures: list[str] | None = None) -> Path:
     ds = one_form(ds)
-    plt = _pyplot()
+    plt = pyplot()
     measures = measures or default_measures(ds)
     if not measures:
         raise ValueError("the summary has no error variables (was sphshock.errors available?)")
@@ -254,15 +225,12 @@ def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle(f"Layout {layout}, {n_per_length} particles per unit length: errors against "
                  "alpha_rho\neach point: the worst over all output times (plateau errors: over "
                  f"the plateaus beside material interfaces with >= {MIN_PLATEAU_PARTICLES} "
                  "particles); red band: the run became unstable", fontsize=10)
-    legend_rows = -(-len(labels) // 2)
-    fig.set_figheight(fig.get_figheight() + 0.2 * legend_rows)
-    fig.tight_layout(rect=(0, 0.22 * legend_rows / fig.get_figheight(), 1, 1))
-    return _save(fig, path)
+    legend_below(fig, handles, labels)
+    return save_figure(fig, path)
 
 
 # --- errors and cost against resolution --------------------------------------------------------
@@ -287,7 +255,7 @@ def _group_label(group: dict) -> str:
 
 def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
     ds = one_form(ds)
-    plt = _pyplot()
+    plt = pyplot()
     groups = resolution_groups(ds)
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.4 + 0.3 * 2 * max(1, len(groups))))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -327,12 +295,12 @@ def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
     right.set_ylim(bottom=0)
     fig.suptitle("Cost against resolution (one core per job)", fontsize=11)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None) -> Path:
     ds = one_form(ds)
-    plt = _pyplot()
+    plt = pyplot()
     measures = measures or default_measures(ds)
     groups = resolution_groups(ds)
     if not groups or not measures:
@@ -366,14 +334,14 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
     rows = -(-len(labels) // 2)
     fig.set_figheight(fig.get_figheight() + 0.25 * rows)
     fig.tight_layout(rect=(0, 0.25 * rows / fig.get_figheight(), 1, 1))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --- stability ---------------------------------------------------------------------------------
 
 def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
     ds = one_form(ds)
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
     layouts = [str(v) for v in ds["layout"].values]
@@ -409,7 +377,7 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
     fig.suptitle(f"Stability of each case at {n_per_length} particles per unit length",
                  fontsize=11)
     fig.tight_layout(rect=(0, 0.06, 1, 1))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --- momentum ------------------------------------------------------------------------------------
@@ -422,7 +390,7 @@ def momentum_drift(run_paths: list, path) -> Path:
 
     Colour: the inner material (Ca ratio, impedance ratio); line style: alpha_rho.
     """
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.lines import Line2D
     runs = sorted(((parse_stem(p), p) for p in run_paths),
                   key=lambda item: tuple(item[0][a] for a in AXES))
@@ -474,7 +442,7 @@ def momentum_drift(run_paths: list, path) -> Path:
     rows = -(-len(handles) // ncol)
     fig.set_figheight(4.4 + 0.22 * rows)
     fig.tight_layout(rect=(0, 0.045 * rows * 4.4 / fig.get_figheight(), 1, 1))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # --- the paper's profiles (sphshock.figures of the other helper) ----------------------------------
@@ -485,17 +453,7 @@ def paper_profiles(run_path, times: list[float], path) -> Path:
     except ImportError as err:
         raise RuntimeError(f"sphshock.figures is not available ({err}); the profile figures "
                            "need it") from None
-    _pyplot()
-    ds = read_netcdf(run_path)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    profile_figure(ds, times, tmp)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)           # readable like any other output
-    os.replace(tmp, path)
-    return path
+    return profile_figure(read_netcdf(run_path), times, path)     # written atomically
 
 
 # --- command line ----------------------------------------------------------------------------------

@@ -100,8 +100,9 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
     alpha_rho) are joined across resolutions (n_per_length written at the finest).
     Runs that became unstable are crosses along the top, at the time they took.
     """
-    from .summary_figures import ND, _pyplot, _save
-    plt = _pyplot()
+    from .plotting import legend_below, pyplot, save_figure
+    from .summary_figures import ND
+    plt = pyplot()
     from matplotlib.lines import Line2D
     layouts = layouts or list(dict.fromkeys(measures["layout"]))
     alphas = sorted(set(measures["alpha_rho"]))
@@ -142,13 +143,11 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
     handles += [Line2D([], [], color="grey", marker="x", ls="",
                        label="became unstable (at its CPU time)")]
     handles += [Line2D([], [], ls="", label=f"{MEASURES[r][2]}: {MEANINGS[r]}") for r in rows]
-    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle("Interface treatments on the work-precision plane: error against cost "
                  "(lower left is better; each line: one treatment and strength, resolution "
                  "rising along it)", fontsize=10)
-    legend_rows = -(-len(handles) // 2)
-    fig.tight_layout(rect=(0, 0.025 * legend_rows * 11 / fig.get_figheight(), 1, 0.97))
-    return _save(fig, path)
+    legend_below(fig, handles, top=0.97)
+    return save_figure(fig, path)
 
 
 # --- the issue's headline on the paper's benchmark -------------------------------------------

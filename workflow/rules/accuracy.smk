@@ -16,7 +16,7 @@ ACCURACY_NC = "results/accuracy_cost.nc"
 ACCURACY_TEXT = "results/accuracy_cost.txt"
 ACCURACY_FIGURES = f"{ACCURACY_DIR}/figures"
 ACCURACY_SOURCES = module_sources("accuracy", "study", "summary", "summary_figures", "errors",
-                                  "exact")
+                                  "exact", "plotting")
 
 
 if ACCURACY is not None:
@@ -114,7 +114,7 @@ if ACCURACY is not None:
         """Work-precision, cost against resolution, and the cost of each effect (PNG)."""
         input:
             summary=ACCURACY_NC,
-            code=module_sources("accuracy", "summary_figures"),
+            code=module_sources("accuracy", "summary_figures", "plotting"),
         output:
             work_precision=report(f"{ACCURACY_FIGURES}/work_precision.png",
                                   category="Accuracy and cost"),

@@ -37,7 +37,7 @@ os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), os.enviro
 # as input (Snakemake reruns on a changed script, not on a changed imported module).
 RUN_SOURCES = run_sources()
 SUMMARY_SOURCES = module_sources("study", "summary", "errors", "exact")
-FIGURE_SOURCES = module_sources("summary_figures")
+FIGURE_SOURCES = module_sources("summary_figures", "plotting")
 HAVE_ERRORS = importlib.util.find_spec("sphshock.errors") is not None
 HAVE_PROFILE_FIGURES = importlib.util.find_spec("sphshock.figures") is not None
 

@@ -106,7 +106,7 @@ rule figure_paper_profiles:
     """
     input:
         run=lambda wildcards: paper_case_path(wildcards.alpha_rho),
-        code=module_sources("summary_figures", "figures"),
+        code=module_sources("summary_figures", "figures", "plotting"),
     output:
         report(
             f"{FIGURES}/profiles/alpha_rho~{{alpha_rho}}.png",

@@ -12,7 +12,7 @@ except StudyError as err:
 
 STABILITY_SUMMARY = f"{STABILITY_DIR}/summary.nc"
 STABILITY_SOURCES = module_sources("stability", "study", "summary", "summary_figures", "errors",
-                                   "exact")
+                                   "exact", "plotting")
 
 
 if STABILITY is not None:

@@ -13,7 +13,7 @@ except StudyError as err:
 
 TREATMENTS_SUMMARY = f"{TREATMENTS_DIR}/summary.nc"
 TREATMENTS_SOURCES = module_sources("treatments", "study", "summary", "summary_figures",
-                                    "errors", "exact")
+                                    "errors", "exact", "plotting")
 
 
 if TREATMENTS is not None:
