@@ -768,20 +768,6 @@ def _scene_title(ds: xr.Dataset, scene) -> str:
     return str(scene)
 
 
-def _plain_log_axes(ax, n_ticks=None) -> None:
-    """Log axes labelled at the decades only (and at `n_ticks` on x, written plainly)."""
-    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
-    for axis, (low, high) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
-        if axis.get_scale() == "log" and low > 0 and high / low > 10:
-            axis.set_minor_formatter(NullFormatter())       # decades are labelled
-        else:
-            axis.set_tick_params(which="minor", labelsize=7)
-    if n_ticks is not None:
-        ax.xaxis.set_major_locator(FixedLocator(list(n_ticks)))
-        ax.xaxis.set_major_formatter(ScalarFormatter())
-        ax.xaxis.set_minor_locator(FixedLocator([]))
-
-
 COST_LABELS = {"wall_seconds": "solver wall time of the run (s, one core)",
                "cpu_seconds": "solver CPU time of the run (s)",
                "job_wall_seconds": "wall time of the whole job (s, start-up included)"}
@@ -792,7 +778,7 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
     per alpha_rho with n_per_length at each point, the fitted order in the legend, the
     Pareto front and (in the target measure's column) the thresholds with the cheapest
     setting that reaches each."""
-    from .plotting import pyplot, save_figure
+    from .plotting import plain_log_axes, pyplot, save_figure
     plt = pyplot()
     scenes, alphas = list(ds["scene"].values), list(ds["alpha_rho"].values)
     target = ds.attrs.get("target_measure", "plateau_mean")
@@ -853,7 +839,7 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
                         transform=ax.transAxes, ha="right", va="top", fontsize=7.5,
                         bbox={"boxstyle": "round", "fc": "lightyellow", "ec": "0.6"})
             ax.grid(True, which="both", alpha=0.3)
-            _plain_log_axes(ax)
+            plain_log_axes(ax)
             ax.legend(fontsize=6.5, loc="lower left" if measure == target else "best")
             if r == 0:
                 ax.set_title(f"{MEASURE_TITLES[measure]} of "
@@ -874,7 +860,7 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
 def cost_figure(ds: xr.Dataset, path) -> Path:
     """Solver wall and CPU time, job wall time and throughput against n_per_length, with the
     fitted exponents."""
-    from .plotting import pyplot, save_figure
+    from .plotting import plain_log_axes, pyplot, save_figure
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(13, 10))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -914,7 +900,7 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
     for ax in axes.flat:
         ax.set_xlabel("particles per unit length n_per_length")
         ax.grid(True, which="both", alpha=0.3)
-        _plain_log_axes(ax, n)
+        plain_log_axes(ax, n)
         ax.legend(fontsize=6.5)
     fig.suptitle("Cost against resolution at a fixed end time (dt follows h through the CFL "
                  "factor), one core per run\nwall time includes waiting for a core on a "

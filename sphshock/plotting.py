@@ -54,3 +54,17 @@ def legend_below(fig, handles, labels=None, ncol: int = 2, top: float = 1.0) -> 
     rows = -(-len(handles) // ncol)
     fig.set_figheight(fig.get_figheight() + 0.2 * rows)
     fig.tight_layout(rect=(0, (0.2 * rows + 0.05) / fig.get_figheight(), 1, top))
+
+
+def plain_log_axes(ax, n_ticks=None) -> None:
+    """Log axes labelled at the decades only (and at `n_ticks` on x, written plainly)."""
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+    for axis, (low, high) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        if axis.get_scale() == "log" and low > 0 and high / low > 10:
+            axis.set_minor_formatter(NullFormatter())       # decades are labelled
+        else:
+            axis.set_tick_params(which="minor", labelsize=7)
+    if n_ticks is not None:
+        ax.xaxis.set_major_locator(FixedLocator(list(n_ticks)))
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_locator(FixedLocator([]))

@@ -100,7 +100,7 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
     alpha_rho) are joined across resolutions (n_per_length written at the finest).
     Runs that became unstable are crosses along the top, at the time they took.
     """
-    from .plotting import legend_below, pyplot, save_figure
+    from .plotting import legend_below, plain_log_axes, pyplot, save_figure
     from .summary_figures import ND
     plt = pyplot()
     from matplotlib.lines import Line2D
@@ -128,6 +128,7 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
                                 fontsize=7, textcoords="offset points", xytext=(3, 3),
                                 color=color)
             ax.grid(True, which="both", alpha=0.25)
+            plain_log_axes(ax)
             ax.set_xlabel("CPU time of the run (s)")
             if col == 0:
                 ax.set_ylabel(f"{MEASURES[name][2]} ({ND})", fontsize=9)
