@@ -62,8 +62,9 @@ def new_pair_buffers(n: int, capacity: int) -> tuple:
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
 def exp_neg(q2, out, scratch, count):
-    """out[k] = exp(-q2[k]) for k < count, to 1 ulp, as a loop that LLVM vectorises
-    (libm's exp is one call per value). q2 >= 0; beyond 700 the value is 1e-304 (W = 0)."""
+    """out[k] = exp(-q2[k]) for k < count, within 2 ulp of libm, as a loop that LLVM
+    vectorises (libm's exp is one call per value). q2 >= 0; beyond q2 = 700 the value stays
+    exp(-700) = 1e-304, which is W = 0 for the rates."""
     for k in range(count):
         x = -min(q2[k], 700.0)
         n = math.floor(x * LOG2_E + 0.5)
