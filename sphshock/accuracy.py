@@ -37,6 +37,7 @@ import argparse
 import datetime
 import json
 import math
+import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,9 +46,14 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .io import read_netcdf, write_csv, write_text
 from .scene import SceneError
-from .io import read_netcdf, write_text
-from .study import AXES, FLOAT_AXES, Case, Study, StudyError, yaml_value
+from .study import (AXES, FLOAT_AXES, Case, Study, StudyError, digest,
+                    override_arguments, write_table)
+from .summary import (CASE_VARIABLES, COORDINATES, benchmark_record, build_summary,
+                      read_case_table, reference_cells_for, run_record, table_frame,
+                      write_summary)
+from .summary_figures import worst_over_table
 
 # the axes along a curve; every other axis of a case has one value per scene (layout)
 CURVE_AXES = ("n_per_length", "alpha_rho")
@@ -66,22 +72,10 @@ MEASURES = {
     "oscillation": ("oscillation", "largest |p - p_exact| near an interface, relative"),
 }
 WORK_PRECISION_MEASURES = ("plateau_mean", "plateau_max", "l1", "oscillation")
-COST_VARIABLES = {
-    "wall_seconds": ("solver wall time of the time loop (no start-up, no compilation)", "s"),
-    "cpu_seconds": ("solver CPU time of the time loop", "s"),
-    "job_wall_seconds": ("wall time of the whole job, start-up included (Snakemake benchmark)",
-                         "s"),
-    "job_cpu_seconds": ("CPU time of the whole job (Snakemake benchmark)", "s"),
-    "job_max_rss_mb": ("peak memory of the job, sampled every 0.5 s (Snakemake benchmark)",
-                       "MiB"),
-    "peak_rss_mb": ("peak resident memory of the run's process, from the run", "MiB"),
-    "particle_steps_per_second": ("particles times steps per second of solver wall time",
-                                  "s-1"),
-    "n_steps": ("time steps taken", "1"),
-    "n_particles": ("number of particles", "1"),
-    "dt": ("time step", "1"),
-    "completed": ("1 if the run reached t_end, 0 if it stopped unstable", "1"),
-}
+# the cost and status variables of a case, described as in the study's summary
+COST_VARIABLES = {name: CASE_VARIABLES[name] for name in (
+    "wall_seconds", "cpu_seconds", "job_wall_seconds", "job_cpu_seconds", "job_max_rss_mb",
+    "peak_rss_mb", "particle_steps_per_second", "n_steps", "n_particles", "dt", "completed")}
 
 
 # --- the study --------------------------------------------------------------------------
@@ -197,9 +191,7 @@ class AccuracyStudy(Study):
         return out
 
     def effect_shell_arguments(self, effect: EffectCase) -> str:
-        import shlex
-        return " ".join(shlex.quote(arg) for key, value in self.effect_overrides(effect).items()
-                        for arg in ("--set", f"{key}={yaml_value(value)}"))
+        return shlex.join(override_arguments(self.effect_overrides(effect)))
 
     def effect_repeats(self) -> int:
         return int((self.block.get("effects") or {}).get("repeats", 1))
@@ -209,18 +201,12 @@ class AccuracyStudy(Study):
 
     def write_effect_table(self, path: str | Path, log: str | Path | None = None) -> Path:
         """The effect runs as a tab-separated table (variant, n_per_length, off, paths)."""
-        from .io import atomic_output
         rows = [{"variant": e.variant, "n_per_length": e.n_per_length, "off": e.off,
                  "run": e.run_path, "benchmark": e.benchmark_path, "log": e.log_path,
                  "overrides": json.dumps(self.effect_overrides(e))}
                 for e in self.effect_cases()]
-        with atomic_output(path, suffix=".tsv") as tmp:
-            pd.DataFrame(rows, columns=["variant", "n_per_length", "off", "run", "benchmark",
-                                        "log", "overrides"]).to_csv(tmp, sep="\t", index=False)
-        if log:
-            Path(log).parent.mkdir(parents=True, exist_ok=True)
-            Path(log).write_text(f"{len(rows)} effect runs -> {path}\n")
-        return Path(path)
+        return write_table(rows, path, log, "effect runs", columns=[
+            "variant", "n_per_length", "off", "run", "benchmark", "log", "overrides"])
 
     def summary_arguments(self, margin_h: float = 4.0) -> str:
         """The options of ``python -m sphshock.accuracy summarize`` from the block."""
@@ -235,10 +221,7 @@ class AccuracyStudy(Study):
         return " ".join(words + ["--margin-h", repr(float(margin_h))])
 
     def effects_digest(self) -> str:
-        import hashlib
-        text = json.dumps([[e.stem, self.effect_overrides(e)] for e in self.effect_cases()],
-                          sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return digest([[e.stem, self.effect_overrides(e)] for e in self.effect_cases()])
 
 
 # --- fits, fronts, the cheapest setting -------------------------------------------------------
@@ -303,11 +286,6 @@ def measure_variable(measure: str, variable: str = "rho") -> str:
     return MEASURES[measure][0].format(v=variable)
 
 
-def _worst(summary: xr.Dataset, name: str, point: dict) -> xr.DataArray:
-    from .summary_figures import worst_over_table
-    return worst_over_table(summary, name, point)
-
-
 def fixed_axes() -> list[str]:
     """The case axes other than the layout and the curve axes."""
     return [a for a in AXES if a != "layout" and a not in CURVE_AXES]
@@ -345,7 +323,7 @@ def curves(summary: xr.Dataset, points: dict, variable: str = "rho") -> xr.Datas
         for measure in MEASURES:
             name = measure_variable(measure, variable)
             if name in summary:
-                errors.append(_worst(summary, name, point).where(done))
+                errors.append(worst_over_table(summary, name, point).where(done))
             else:
                 errors.append(xr.full_like(part["completed"], np.nan, dtype=float))
         part["error"] = xr.concat(errors, dim=pd.Index(list(MEASURES), name="measure"))
@@ -433,7 +411,6 @@ def add_analysis(ds: xr.Dataset, thresholds, target: str = "plateau_mean",
 
 def _table_as_summary(table: xr.Dataset) -> xr.Dataset:
     """A run's error table keyed by (time, plateau), named as in the study's summary."""
-    from .summary import table_frame
     frame, keys, numeric, strings, _ = table_frame(table)
     frame = frame.rename(columns={"n_particles": "table_n_particles"})
     return frame.set_index(keys).to_xarray()
@@ -444,13 +421,12 @@ def run_errors(ds: xr.Dataset, variable: str = "rho", margin_h: float = 4.0,
     """The error measures of one completed run (worst over output times and headline
     plateaus, as for the study's cases)."""
     from .errors import error_table
-    from .summary import reference_cells_for
     cells = reference_cells_for(ds, int(n_cells)) if n_cells else None
     table = _table_as_summary(error_table(ds, margin_h=margin_h, n_cells=cells))
     out = {}
     for measure in MEASURES:
         name = measure_variable(measure, variable)
-        out[measure] = float(_worst(table, name, {})) if name in table else np.nan
+        out[measure] = float(worst_over_table(table, name)) if name in table else np.nan
     return out
 
 
@@ -458,7 +434,6 @@ def effect_records(effects: pd.DataFrame, variable: str = "rho", margin_h: float
                    n_cells: int | None = None, log=None) -> pd.DataFrame:
     """One row per effect run: its cost, status and errors, and the time ratio and error
     change against the run of the same variant and resolution with every effect on."""
-    from .summary import benchmark_record, run_record
     log = log or (lambda line: print(line, file=sys.stderr))
     rows = []
     for row in effects.to_dict("records"):
@@ -498,7 +473,7 @@ def effect_records(effects: pd.DataFrame, variable: str = "rho", margin_h: float
 
 
 EFFECT_COLUMNS = {
-    "completed": ("1 if the run reached t_end, 0 if it stopped unstable", "1"),
+    "completed": COST_VARIABLES["completed"],
     "failure_time": ("time at which the run became unstable (NaN: it completed)", "1"),
     "failure_step": ("step at which the run became unstable (NaN: it completed)", "1"),
     "failure_criterion": ("stability criterion that failed (empty: it completed)", ""),
@@ -589,7 +564,6 @@ def build(cases: pd.DataFrame, effects: pd.DataFrame | None, *, thresholds,
           cost: str = "wall_seconds", margin_h: float = 4.0,
           reference_cells: int | None = None, log=None) -> tuple[xr.Dataset, pd.DataFrame]:
     """The accuracy-cost dataset from the accuracy case table and the effect-run table."""
-    from .summary import build_summary
     log = log or (lambda line: print(line, file=sys.stderr))
     summary, tidy = build_summary(cases, margin_h=margin_h, reference_cells=reference_cells,
                                   log=log)
@@ -621,7 +595,6 @@ def finish(ds: xr.Dataset, variable: str, target: str, margin_h: float,
               "variant": "variant of the effect study's scene (its overrides in the config)",
               "effect_n_per_length": "particles per unit length of the effect runs",
               "off": f"the effect switched off ({BASELINE}: every effect on)"}
-    from .summary import COORDINATES
     coords.update({axis: COORDINATES.get(axis, (axis.replace("_", " "),))[0]
                    for axis in fixed_axes()})
     for name, long_name in coords.items():
@@ -764,10 +737,6 @@ MEASURE_TITLES = {
 }
 
 
-def _scene_title(ds: xr.Dataset, scene) -> str:
-    return str(scene)
-
-
 COST_LABELS = {"wall_seconds": "solver wall time of the run (s, one core)",
                "cpu_seconds": "solver CPU time of the run (s)",
                "job_wall_seconds": "wall time of the whole job (s, start-up included)"}
@@ -845,7 +814,7 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
                 ax.set_title(f"{MEASURE_TITLES[measure]} of "
                              f"{'p' if measure == 'oscillation' else variable}", fontsize=10)
             if c == 0:
-                ax.set_ylabel(f"{_scene_title(ds, scene)}\nrelative error (non-dimensional)")
+                ax.set_ylabel(f"{scene}\nrelative error (non-dimensional)")
             if r == len(scenes) - 1:
                 ax.set_xlabel(COST_LABELS.get(cost, cost))
     fig.suptitle(
@@ -1022,7 +991,6 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
     if args.command == "summarize":
-        from .summary import read_case_table, write_csv, write_summary
         cases = read_case_table(args.cases)
         effects = pd.read_csv(args.effects, sep="\t") if args.effects else None
         ds, tidy = build(cases, effects, thresholds=args.thresholds,

@@ -15,8 +15,8 @@ from . import kernels
 from .scene import Scene
 
 EFFECTS = ("variable_h", "viscosity", "mass_flux")
-# The forms of the mass-flux effect, each its own kernel switch (compiled only when used).
-MASS_FLUX_FORMS = ("paper", "volume", "delta")
+# The forms of the mass-flux effect (scene.MASS_FLUX_FORMS), each its own kernel switch
+# (compiled only when used).
 FORM_MEANING = {"paper": "the paper's eq. (23)",
                 "volume": "eq. (23) with rho relaxed to the particle spacing (no plateau bias)",
                 "delta": "delta-SPH density diffusion in pressure form (Antuono et al. 2010)"}

@@ -13,7 +13,8 @@ every output time:
                particles within osc_h h_i of the exact contact, relative to the contact
                pressure (not measured while the exact p varies by more than
                WAVE_FRACTION of that within (osc_h + margin_h) h of the contact: a wave
-               crossing the interface, whose own width is no oscillation); and the position error of the SPH interface (the mean of the
+               crossing the interface, whose own width is no oscillation); and the
+               position error of the SPH interface (the mean of the
                ends of the two particles beside it, each particle reaching half its
                length m/rho from its centre).
 ``shock``      per shock: the SPH shock position (where rho crosses the mean of the two

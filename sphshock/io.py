@@ -175,10 +175,10 @@ def write_text(text: str, path: str | Path) -> Path:
     return Path(path)
 
 
-def write_csv(table, path: str | Path) -> Path:
-    """Write a pandas table as CSV (no index), atomically."""
+def write_csv(table, path: str | Path, sep: str = ",") -> Path:
+    """Write a pandas table as CSV (no index; `sep` "\\t" for TSV), atomically."""
     with atomic_output(path, suffix=".csv") as tmp:
-        table.to_csv(tmp, index=False)
+        table.to_csv(tmp, index=False, sep=sep)
     return Path(path)
 
 

@@ -27,6 +27,8 @@ SCENE_DIR = resources.files("sphshock") / "scenes"
 # The on/off/auto words. PyYAML reads a bare `on`/`off` as a boolean (YAML 1.1),
 # so booleans are accepted and turned back into words.
 Switch = Literal["on", "off", "auto"]
+# The forms of the mass-flux effect (effects.mass_flux_form; sphshock.effects says what each is)
+MASS_FLUX_FORMS = ("paper", "volume", "delta")
 
 # Relative tolerance when a layer edge is compared with the particle lattice.
 LATTICE_TOL = 1e-6
@@ -79,7 +81,7 @@ class Effects(_Strict):
     mass_flux: Switch = "on"
     # The form of the dissipative density term when mass_flux is on: the paper's (23),
     # (23) keeping the particle volumes consistent, or delta-SPH diffusing pressure.
-    mass_flux_form: Literal["paper", "volume", "delta"] = "paper"
+    mass_flux_form: Literal[MASS_FLUX_FORMS] = "paper"
     # `auto` keeps h constant when the predicted largest compression rho/rho0 - 1 is below this
     compression_threshold: float = Field(0.01, ge=0)
 

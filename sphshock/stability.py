@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import read_netcdf, write_text
+from .io import read_netcdf, write_csv, write_text
 from .study import AXES, Study, density_ratio
 
 STABILITY_DIR = "results/stability"
@@ -177,7 +177,7 @@ def combined_limits(lim: pd.DataFrame, Ca_ratios=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _reach(order, up_to, fail_at, largest) -> str:
+def _reach(order, up_to, fail_at) -> str:
     if not np.isfinite(up_to):
         return "not even 1:1"
     if not np.isfinite(fail_at):
@@ -213,8 +213,7 @@ def answer_lines(lim: pd.DataFrame) -> list[str]:
             group = group.sort_values("order", key=lambda o: o.map(list(ORDERS).index))
             for _, row in group.iterrows():
                 parts.append(f"{'light layer' if row['order'] == 'lighter' else 'heavy layer'} "
-                             + _reach(row["order"], row["stable_up_to"], row["unstable_at"],
-                                      row["largest_in_grid"]))
+                             + _reach(row["order"], row["stable_up_to"], row["unstable_at"]))
             lines.append(f"  alpha_rho = {alpha:g}: " + "; ".join(parts))
     return lines
 
@@ -233,8 +232,8 @@ def limits_text(table: pd.DataFrame, lim: pd.DataFrame) -> str:
         lines.append(
             f"  {row['layout']:<9} n {int(row['n_per_length']):>4}  alpha_rho {row['alpha_rho']:<4g}"
             f" Ca ratio {row['Ca_ratio']:<7g} {row['order']:<8} stable "
-            f"{_reach(row['order'], row['stable_up_to'], row['unstable_at'], row['largest_in_grid'])}"
-            f"; accurate {_reach(row['order'], row['accurate_up_to'], row['inaccurate_at'], row['largest_in_grid'])}")
+            f"{_reach(row['order'], row['stable_up_to'], row['unstable_at'])}"
+            f"; accurate {_reach(row['order'], row['accurate_up_to'], row['inaccurate_at'])}")
     unstable = table[table["category"] == "unstable"]
     if not unstable.empty:
         kinds = unstable["failure_criterion"].str.replace(r"[-+]?\d[\d.e+-]*", "X",
@@ -251,7 +250,7 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
     """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
     other resolutions below, for the Ca ratios run there); cells coloured by category,
     unstable cells with the time the run stopped."""
-    from .plotting import pyplot, save_figure
+    from .plotting import legend_below, pyplot, save_figure
     plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
@@ -306,18 +305,16 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
         axes[r, 0].set_ylabel("Ca ratio of beta", fontsize=8)
     threshold = table.attrs.get("threshold", np.nan)
     measure = table.attrs.get("measure", "")
-    fig.legend(handles=[
+    answer = [line.strip() for line in answer_lines(lim)[:1 + len(alphas)]]
+    fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
+                 "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
+    legend_below(fig, [
         Patch(color=COLORS["stable"], label="stable"),
         Patch(color=COLORS["inaccurate"], label=f"completed, {measure} > {threshold:g} "
                                                 "(number: the error)"),
         Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
         Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
-        Patch(color=COLORS["not run"], label="not run")],
-        loc="lower center", ncol=3, fontsize=8, frameon=False)
-    answer = [line.strip() for line in answer_lines(lim)[:1 + len(alphas)]]
-    fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
-                 "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+        Patch(color=COLORS["not run"], label="not run")], ncol=3)
     return save_figure(fig, path)
 
 
@@ -339,7 +336,6 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--text", type=Path, required=True, help="write the answer and the limits")
     p.add_argument("--figure", type=Path, required=True, help="draw the map (PNG)")
     args = parser.parse_args(argv)
-    from .summary import write_csv
     ds = read_netcdf(args.summary)
     table = classify(ds, args.measure, args.threshold)
     lim = limits(table)

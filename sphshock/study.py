@@ -39,18 +39,20 @@ workflow calls it.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import itertools
 import json
 import math
 import re
+import shlex
 import sys
 import warnings
 from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
 
-from .effects import MASS_FLUX_FORMS
-from .scene import Scene, SceneError, builtin_names, load_scene, scene_from_dict
+from .scene import (MASS_FLUX_FORMS, Scene, SceneError, builtin_names, load_scene,
+                    scene_from_dict)
 
 AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "mass_flux_form", "alpha_rho")
 FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
@@ -167,6 +169,31 @@ class Case:
 
     def params(self) -> dict:
         return asdict(self)
+
+
+def override_arguments(overrides: dict) -> list[str]:
+    """``--set KEY=VALUE`` arguments of `sphshock run` for scene overrides (not quoted)."""
+    return [arg for key, value in overrides.items()
+            for arg in ("--set", f"{key}={yaml_value(value)}")]
+
+
+def digest(records) -> str:
+    """A short fingerprint of JSON-able records (a Snakemake param that changes when, and
+    only when, the records do)."""
+    return hashlib.sha256(json.dumps(records, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def write_table(records: list[dict], path: str | Path, log: str | Path | None = None,
+                what: str = "rows", columns: list[str] | None = None) -> Path:
+    """Records as a tab-separated table, written atomically; `log` gets a line saying how
+    many `what` it holds."""
+    import pandas as pd
+    from .io import write_csv
+    write_csv(pd.DataFrame(records, columns=columns), path, sep="\t")
+    if log:
+        Path(log).parent.mkdir(parents=True, exist_ok=True)
+        Path(log).write_text(f"{len(records)} {what} -> {path}\n")
+    return Path(path)
 
 
 def path_pattern(directory: str = RUN_DIR, suffix: str = ".nc") -> str:
@@ -343,14 +370,10 @@ class Study:
 
     def set_arguments(self, case: Case) -> list[str]:
         """``--set KEY=VALUE`` arguments of `sphshock run` for a case (not shell-quoted)."""
-        args = []
-        for key, value in self.overrides(case).items():
-            args += ["--set", f"{key}={yaml_value(value)}"]
-        return args
+        return override_arguments(self.overrides(case))
 
     def shell_arguments(self, case: Case) -> str:
-        import shlex
-        return " ".join(shlex.quote(arg) for arg in self.set_arguments(case))
+        return shlex.join(self.set_arguments(case))
 
     def scene(self, case: Case) -> Scene:
         """The validated scene of a case (what `sphshock run` will build from the arguments)."""
@@ -421,25 +444,13 @@ class Study:
     def case_digest(self, layout: str | None = None) -> str:
         """A short fingerprint of the case records (a Snakemake param: the table is rewritten
         when, and only when, its cases change)."""
-        import hashlib
-        text = json.dumps(self.case_records(layout), sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return digest(self.case_records(layout))
 
     def write_case_table(self, path: str | Path, log: str | Path | None = None,
                          layout: str | None = None) -> Path:
         """The cases (of one layout, if given) as a tab-separated table, one row per case,
         written atomically; `log` gets a line saying how many."""
-        import pandas as pd
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.tmp")
-        records = self.case_records(layout)
-        pd.DataFrame(records).to_csv(tmp, sep="\t", index=False)
-        tmp.replace(path)
-        if log:
-            Path(log).parent.mkdir(parents=True, exist_ok=True)
-            Path(log).write_text(f"{len(records)} cases -> {path}\n")
-        return path
+        return write_table(self.case_records(layout), path, log, "cases")
 
     # --- selections used by the figures ----------------------------------------------------
     def select(self, **values) -> list[Case]:

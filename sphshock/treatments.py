@@ -20,9 +20,11 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .effects import FORM_MEANING, MASS_FLUX_FORMS
+from .effects import FORM_MEANING
+from .scene import MASS_FLUX_FORMS
 from .io import read_netcdf, write_csv, write_text
 from .study import AXES, Case, Study, StudyError
+from .summary_figures import MIN_PLATEAU_PARTICLES
 
 TREATMENTS_DIR = "results/treatments"
 
@@ -45,7 +47,6 @@ MEANINGS = {
 # The cost axis: CPU time of the time loop. On an idle core it equals the wall time; on a
 # shared machine it is the steadier of the two.
 COST = "cpu_seconds"
-MIN_PLATEAU_PARTICLES = 5
 
 
 def treatments_study(config: dict) -> Study:

@@ -37,6 +37,8 @@ import pytest
 import xarray as xr
 import yaml
 
+from test_workflow import workflow_copy
+
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "scripts" / "slurm" / "start_cluster.sh"
 STOP = ROOT / "scripts" / "slurm" / "stop_cluster.sh"
@@ -77,12 +79,9 @@ RUN_TIMEOUT = 420
 COST = re.compile(r"seconds|rss|per_second|_mb$")
 
 
-def workflow_copy(where: Path) -> Path:
-    """The workflow's files (not results/, logs/ or .snakemake/) and the sweep's config."""
-    where.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(ROOT / "Snakefile", where / "Snakefile")
-    for name in ("workflow", "config", "profiles"):
-        shutil.copytree(ROOT / name, where / name)
+def sweep_workflow(where: Path) -> Path:
+    """The workflow's files (`test_workflow.workflow_copy`) and the sweep's config."""
+    workflow_copy(where)
     (where / "slurm_sweep.yaml").write_text(yaml.safe_dump(SWEEP))
     return where
 
@@ -262,7 +261,7 @@ def sweeps(cluster, tmp_path_factory):
     sandwich layout's cases through SLURM grouped by the README's recipe, and the sweep
     locally (-j2), which fills the time the SLURM runs wait for the queue. Whichever
     compiles the Numba kernels first, the others load them (a file lock)."""
-    works = {name: workflow_copy(tmp_path_factory.mktemp(name) / "wf")
+    works = {name: sweep_workflow(tmp_path_factory.mktemp(name) / "wf")
              for name in ("slurm", "grouped", "local")}
     runs = {
         "slurm": Snakemake(works["slurm"], TARGET, *SLURM_OPTIONS, *CONFIG, env=SLURM_ENV),

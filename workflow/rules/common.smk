@@ -18,7 +18,7 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
-from sphshock.effects import MASS_FLUX_FORMS
+from sphshock.scene import MASS_FLUX_FORMS
 from sphshock.stability import STABILITY_DIR
 from sphshock.treatments import TREATMENTS_DIR
 from sphshock.study import (AXES, NUMBER_PATTERN, Study, StudyError, module_sources,
