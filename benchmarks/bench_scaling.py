@@ -51,11 +51,7 @@ def allpairs_seconds_per_step(scene, result) -> tuple[float, int]:
     states = result.states[1:] or result.states
     count, start = 0, time.perf_counter()
     while count < 3 or time.perf_counter() - start < ALLPAIRS_SECONDS:
-        s = states[count % len(states)]
-        allpairs.rates(s["x"], s["u"], s["rho"], particles.mass, particles.rho0, particles.Ca,
-                       eta=num.eta, kappa=num.kappa, alpha_u=num.alpha_u, beta=num.beta,
-                       alpha_rho=num.alpha_rho, variable_h=plan.variable_h,
-                       viscosity=plan.viscosity, mass_flux=plan.mass_flux, h=s["h"])
+        allpairs.state_rates(states[count % len(states)], particles, num, plan)
         count += 1
     return (time.perf_counter() - start) / count, count
 

@@ -78,11 +78,7 @@ def allpairs_seconds_per_step(bench: dict, repeats: int) -> float:
     states = bench["states"]
     start = time.perf_counter()
     for k in range(repeats):
-        s = states[k % len(states)]
-        allpairs.rates(s["x"], s["u"], s["rho"], particles.mass, particles.rho0, particles.Ca,
-                       eta=num.eta, kappa=num.kappa, alpha_u=num.alpha_u, beta=num.beta,
-                       alpha_rho=num.alpha_rho, variable_h=plan.variable_h,
-                       viscosity=plan.viscosity, mass_flux=plan.mass_flux)
+        allpairs.state_rates(states[k % len(states)], particles, num, plan)
     return (time.perf_counter() - start) / repeats
 
 

@@ -71,6 +71,16 @@ def rates(x, u, rho, mass, rho0, Ca, eta=1.2, kappa=4.0, alpha_u=1.0, beta=2.0,
     return drho, du, omega, h
 
 
+def state_rates(state: dict, particles, numerics, plan):
+    """`rates` of a solver state (x, u, rho, h) with a scene's particles, numerics and
+    effects plan: what `kernels.compute_rates` evaluates on the same state."""
+    return rates(state["x"], state["u"], state["rho"], particles.mass, particles.rho0,
+                 particles.Ca, eta=numerics.eta, kappa=numerics.kappa, alpha_u=numerics.alpha_u,
+                 beta=numerics.beta, alpha_rho=numerics.alpha_rho, variable_h=plan.variable_h,
+                 viscosity=plan.viscosity, mass_flux=plan.mass_flux, h=state["h"],
+                 mass_flux_form=plan.mass_flux_form, omega_form=numerics.omega)
+
+
 def _spacing_volume(x):
     """(x_{i+1} - x_{i-1})/2, one-sided at the ends (x sorted)."""
     v = np.empty_like(x)
