@@ -3,7 +3,8 @@
 #   snakemake -j1 results/runs/<case path>.nc       one case
 #   snakemake --configfile config/full.yaml -j8     the larger study
 #   snakemake --report report.html                  the figures as a report
-# The grid expansion lives in sphshock/study.py, the aggregation in sphshock/summary.py.
+# The grid expansion lives in sphshock/studies/grid.py, the aggregation in
+# sphshock/studies/summary.py; every rule runs one `sphshock` verb.
 
 configfile: "config/config.yaml"
 

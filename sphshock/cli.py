@@ -1,24 +1,45 @@
-"""The command line: `sphshock run | check | scenes | plan | exact | errors`.
+"""The one command, `sphshock VERB ...`: one case, the exact solution, the errors of a run,
+and the steps of the workflow's studies (every rule calls one verb).
 
-Every command validates its input first and reports a bad scene or setting in
-one line naming the field, with exit status 2, before any work starts.
+Every verb validates its input first and reports a bad scene, config or setting in one
+line naming the field, with exit status 2, before any work starts. Each verb imports the
+library only inside its handler `cmd_<verb>`, so that a verb loads what it runs and no
+more; `sphshock.sources` reads those imports to give each verb the digest of its code.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import warnings
 from pathlib import Path
 
+from . import __version__
 from .scene import SceneError, builtin_scenes, load_scene
 
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
+DEFAULT_MARGIN_H = 4.0
+FIGURES = ("errors-vs-alpha-rho", "errors-vs-resolution", "cost-vs-resolution",
+           "stability-map", "momentum-drift", "paper-profiles")
 
 
-def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scene", help="a built-in scene name (see `sphshock scenes`) or a YAML path")
+class _Formatter(argparse.HelpFormatter):
+    """--help shows each option's default, where it has one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default not in (None, False, argparse.SUPPRESS) and "%(default)" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
+    if many:
+        parser.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
+    else:
+        parser.add_argument("scene", help="a built-in scene name (`sphshock scenes`) or a YAML path")
     parser.add_argument("--set", dest="overrides", action="append", default=[],
                         metavar="KEY=VALUE",
                         help="override a scene field, e.g. --set n_per_length=1600 "
@@ -26,40 +47,131 @@ def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sphshock", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = argparse.ArgumentParser(prog="sphshock", description=__doc__.splitlines()[0],
+                                     formatter_class=_Formatter)
+    parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
-    p = sub.add_parser("run", help="run one scene and write its netCDF output")
-    _add_scene_arguments(p)
+    def verb(name, help_text):
+        return sub.add_parser(name, help=help_text, description=help_text,
+                              formatter_class=_Formatter)
+
+    # --- one case -----------------------------------------------------------------------
+    p = verb("run", "run one scene and write its netCDF output")
+    _scene_arguments(p)
     p.add_argument("--out", required=True, type=Path, help="output netCDF path (.nc)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.add_argument("--accept-unstable", action="store_true",
                    help="exit 0 when the run becomes unstable (the file records the failure); "
                         f"otherwise such a run exits with status {EXIT_UNSTABLE}")
-
-    p = sub.add_parser("check", help="run scenes and judge them against the exact solution: "
-                                     "error tables and profile figures")
-    p.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a field of every scene (repeatable)")
+    p = verb("check", "run scenes and judge them against the exact solution: error tables "
+                      "and profile figures")
+    _scene_arguments(p, many=True)
     p.add_argument("--out-dir", type=Path, default=Path("results/check"),
                    help="where the runs, tables (.csv) and figures (.png) go")
-
-    sub.add_parser("scenes", help="list the built-in scenes")
-
-    p = sub.add_parser("plan", help="print the effects plan, time step and cost of a scene")
-    _add_scene_arguments(p)
-
-    p = sub.add_parser("exact", help="print the exact plateau table of a scene at a time")
-    _add_scene_arguments(p)
+    verb("scenes", "list the built-in scenes")
+    p = verb("plan", "print the effects plan, time step and cost of a scene")
+    _scene_arguments(p)
+    p = verb("exact", "print the exact plateau table of a scene at a time")
+    _scene_arguments(p)
     p.add_argument("--time", type=float, required=True, help="time of the solution")
     p.add_argument("--out", type=Path, help="also write the exact profile as netCDF")
-
-    p = sub.add_parser("errors", help="plateau errors of a run against the exact solution")
+    p = verb("errors", "plateau errors of a run against the exact solution")
     p.add_argument("run", type=Path, help="a run's netCDF file")
     p.add_argument("--out", type=Path, help="write the table (.nc or .csv)")
-    p.add_argument("--margin-h", type=float, default=4.0,
-                   help="plateau margin in smoothing lengths (default 4)")
+    p.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
+                   help="plateau margin in smoothing lengths")
+
+    # --- the workflow's steps -------------------------------------------------------------
+    p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
+    p.add_argument("config", type=Path, help="a workflow config, e.g. config/config.yaml")
+    p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
+    p = verb("warm", "compile the Numba kernels once, before parallel jobs start")
+    p.add_argument("what", choices=["kernels", "exact"],
+                   help="kernels: the SPH kernels of the usual effect combinations; exact: the "
+                        "kernels of the exact solutions")
+    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
+    p = verb("summarize", "gather a study's runs, benchmarks and error tables into one dataset")
+    p.add_argument("inputs", type=Path, nargs="+",
+                   help="a case table (results/cases.tsv), or with --merge summary files (.nc) "
+                        "of disjoint sets of cases")
+    p.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
+    p.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
+    p.add_argument("--layout", help="only the cases of this layout")
+    p.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
+                   help="plateau margin in smoothing lengths")
+    p.add_argument("--reference-cells", type=int,
+                   help="cells of the Godunov reference for the paper's case where the chained "
+                        "exact solution does not reach (default: the exact solution's own)")
+    p.add_argument("--merge", action="store_true",
+                   help="merge summaries (and the CSVs beside them) instead of building one")
+    p = verb("figure", "draw one figure of a parameter study")
+    p.add_argument("name", choices=FIGURES, help="which figure")
+    p.add_argument("inputs", type=Path, nargs="+",
+                   help="the summary (.nc); the runs for momentum-drift; one run for "
+                        "paper-profiles")
+    p.add_argument("--out", type=Path, required=True, help="the figure (.png)")
+    p.add_argument("--layout", help="errors-vs-alpha-rho: the layout")
+    p.add_argument("--n-per-length", type=int,
+                   help="errors-vs-alpha-rho, stability-map: the resolution drawn")
+    p.add_argument("--measure", action="append",
+                   help="errors-vs-*: an error variable (repeatable; default: the usual ones)")
+    p.add_argument("--times", type=float, nargs="+", help="paper-profiles: the output times")
+    p = verb("accuracy", "the accuracy-cost study: its summary, figures and timing repeats")
+    steps = p.add_subparsers(dest="step", required=True, metavar="STEP")
+    s = steps.add_parser("summarize", help="runs -> accuracy_cost.nc and the text table",
+                         formatter_class=_Formatter)
+    s.add_argument("cases", type=Path, help="the accuracy case table (tsv)")
+    s.add_argument("--effects", type=Path, help="the effect-run table (tsv)")
+    s.add_argument("--thresholds", type=float, nargs="+", required=True,
+                   help="error thresholds of the cheapest-setting table")
+    s.add_argument("--variable", required=True, choices=["rho", "u", "p"])
+    s.add_argument("--target", required=True, help="error measure of the cheapest settings")
+    s.add_argument("--fit-min-n", type=float, required=True,
+                   help="fit convergence orders over n_per_length >= this")
+    s.add_argument("--cost", required=True,
+                   choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
+                   help="the time of the work-precision axis, fronts and cheapest settings")
+    s.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
+                   help="plateau margin in smoothing lengths")
+    s.add_argument("--reference-cells", type=int, help="as for `sphshock summarize`")
+    s.add_argument("--out", type=Path, required=True, help="accuracy_cost.nc")
+    s.add_argument("--text", type=Path, help="write the text table here too")
+    s.add_argument("--csv", type=Path, help="the tidy per-case, time and plateau table")
+    s = steps.add_parser("figures", help="the work-precision, cost and effect figures",
+                         formatter_class=_Formatter)
+    s.add_argument("summary", type=Path, help="accuracy_cost.nc")
+    s.add_argument("--work-precision", type=Path, help="work-precision figure (.png)")
+    s.add_argument("--cost", type=Path, help="cost against resolution (.png)")
+    s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
+    s = steps.add_parser("table", help="print the text table of accuracy_cost.nc",
+                         formatter_class=_Formatter)
+    s.add_argument("summary", type=Path)
+    s = steps.add_parser("keep-fastest", help="of repeated runs keep the fastest (solver CPU)",
+                         formatter_class=_Formatter)
+    s.add_argument("runs", type=Path, nargs="+")
+    s.add_argument("--out", type=Path, required=True)
+    p = verb("stability-map", "classify a stability study's cases, read off the limiting "
+                              "density ratios, draw the map")
+    p.add_argument("summary", type=Path, help="the stability study's summary (.nc)")
+    p.add_argument("--measure", required=True,
+                   help="error variable of the summary judged against --threshold")
+    p.add_argument("--threshold", type=float, required=True,
+                   help="largest worst-plateau error of a case counted accurate")
+    p.add_argument("--n-per-length", type=int, help="resolution of the map's main rows")
+    p.add_argument("--cases", type=Path, required=True, help="the classified cases (CSV)")
+    p.add_argument("--limits", type=Path, required=True, help="the limits (CSV)")
+    p.add_argument("--text", type=Path, required=True, help="the answer and the limits (text)")
+    p.add_argument("--figure", type=Path, required=True, help="the map (PNG)")
+    p = verb("treatments", "compare the interface treatments of a study: measures per case, "
+                           "work-precision figure, headline on the paper's benchmark")
+    p.add_argument("summary", type=Path, help="the treatments summary (.nc)")
+    p.add_argument("--figure", type=Path, required=True, help="work-precision figure (PNG)")
+    p.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
+    p.add_argument("--headline", type=Path, help="headline text file (paper's benchmark)")
+    p.add_argument("--headline-layout", help="layout of the headline (with --headline)")
+    p.add_argument("--headline-n", type=int, help="its n_per_length (with --headline)")
+    p.add_argument("--layouts", nargs="+", help="layouts in the order of the figure")
     return parser
 
 
@@ -68,18 +180,31 @@ def main(argv: list[str] | None = None) -> int:
     warnings.formatwarning = lambda message, *a, **k: f"warning: {message}\n"
     try:
         return COMMANDS[args.command](args)
-    except SceneError as err:
+    except Exception as err:
+        from .studies.config import StudyError
+
+        if not isinstance(err, (SceneError, StudyError)):
+            raise
         print(f"error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
+
+def _study_error(message: str) -> Exception:
+    from .studies.config import StudyError
+
+    return StudyError(message)
+
+
+# --- one case ---------------------------------------------------------------------------
 
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     if args.out.suffix != ".nc":
         raise SceneError(f"--out {args.out}: the output must be a netCDF path ending in .nc")
-    from .effects import plan_effects
-    from .io import run_dataset, write_netcdf
-    from .solver import run
+    from .io import write_netcdf
+    from .sph.effects import plan_effects
+    from .sph.output import run_dataset
+    from .sph.solver import run
 
     plan = plan_effects(scene)
     if not args.quiet:
@@ -110,8 +235,9 @@ def cmd_scenes(args) -> int:
 
 def cmd_plan(args) -> int:
     scene = load_scene(args.scene, args.overrides)
-    from .effects import plan_effects
-    from .solver import estimate_cost, output_schedule
+    from .exact.solution import plateau_table
+    from .sph.effects import plan_effects
+    from .sph.solver import estimate_cost, output_schedule
 
     plan = plan_effects(scene)
     print(f"scene {scene.name}: {scene.description}")
@@ -122,10 +248,9 @@ def cmd_plan(args) -> int:
           f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x")
     times = output_schedule(scene)
     print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}")
-    from . import exact
     for t in times[1:]:
         print(f"\npredicted waves and plateaus at t = {t:g}:")
-        print(exact.plateau_table(scene, t))
+        print(plateau_table(scene, t))
     cost = estimate_cost(scene, plan)
     print(f"\nestimated cost: {cost['particles']} particles x {cost['steps']} steps at "
           f"{cost['ns_per_particle_step']:.0f} ns per particle-step (measured here) = "
@@ -135,63 +260,206 @@ def cmd_plan(args) -> int:
 
 def cmd_exact(args) -> int:
     scene = load_scene(args.scene, args.overrides)
-    from . import exact
-    print(exact.plateau_table(scene, args.time))
+    from .exact.solution import exact_dataset, plateau_table
+    from .io import write_netcdf
+
+    print(plateau_table(scene, args.time))
     if args.out:
-        from .io import write_netcdf
-        write_netcdf(exact.exact_dataset(scene, args.time), args.out)
+        write_netcdf(exact_dataset(scene, args.time), args.out)
     return 0
 
 
 def cmd_errors(args) -> int:
-    from . import errors
+    from .analysis.plateau_errors import compact_table, error_table, write_error_table
     from .io import read_netcdf
+
     ds = read_netcdf(args.run)
-    table = errors.error_table(ds, margin_h=args.margin_h)
+    table = error_table(ds, margin_h=args.margin_h)
     print(f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
           f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h")
-    print(_compact_error_table(table))
+    print(compact_table(table))
     if args.out:
-        errors.write_error_table(table, args.out)
+        write_error_table(table, args.out)
     return 0
-
-
-def _compact_error_table(table) -> str:
-    """The columns a reader scans first, one line per plateau, interface, shock, profile."""
-    frame = table.to_dataframe()
-    columns = {"time": "t", "label": "what", "solution": "exact", "n_particles": "n",
-               "rho_mean_rel_error": "rho mean", "rho_max_rel_error": "rho max",
-               "p_mean_rel_error": "p mean", "u_mean_rel_error": "u mean",
-               "oscillation": "oscill.", "position_error_dx": "pos err/dx",
-               "l1_rho": "L1 rho", "l1_p": "L1 p"}
-    frame = frame[[c for c in columns if c in frame]].rename(columns=columns)
-    return frame.to_string(index=False, na_rep="", float_format=lambda v: f"{v:.3g}")
 
 
 def cmd_check(args) -> int:
     scenes = [load_scene(name, args.overrides) for name in args.scenes]   # validate all first
-    from . import errors
-    from .figures import profile_figure
-    from .io import run_dataset, write_netcdf
-    from .solver import output_schedule, run
+    from .analysis.plateau_errors import compact_table, error_table, write_error_table
+    from .figures.profiles import profile_figure
+    from .io import write_netcdf
+    from .sph.output import run_dataset
+    from .sph.solver import output_schedule, run
 
     for scene in scenes:
         result = run(scene)
         ds = run_dataset(result)
         stem = args.out_dir / scene.name
         write_netcdf(ds, stem.with_suffix(".nc"))
-        table = errors.error_table(ds)
-        errors.write_error_table(table, stem.with_suffix(".csv"))
+        table = error_table(ds)
+        write_error_table(table, stem.with_suffix(".csv"))
         times = [t for t in output_schedule(scene) if t > 0 and t in result.times]
         profile_figure(ds, times, stem.with_suffix(".png"))
         print(f"\n{scene.name} (n_per_length = {scene.n_per_length}, {ds.attrs['status']}): "
               f"{stem}.nc, .csv, .png")
-        print(_compact_error_table(table.where(table.time > 0, drop=True)))
+        print(compact_table(table.where(table.time > 0, drop=True)))
     return 0
 
 
-COMMANDS = {"check": cmd_check, "run": cmd_run, "scenes": cmd_scenes, "plan": cmd_plan, "exact": cmd_exact,
-            "errors": cmd_errors}
+# --- the workflow's steps -----------------------------------------------------------------
 
-if __name__ == "__main__":
-    sys.exit(main())
+def cmd_cases(args) -> int:
+    from .studies.config import load_config
+    from .studies.grid import Study
+
+    study = Study(load_config(args.config), workdir=Path.cwd())
+    for case in study.cases:
+        if args.commands:
+            print(f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
+                  f"--accept-unstable {study.shell_arguments(case)}")
+        else:
+            print(case.run_path)
+    print(f"{len(study.cases)} cases", file=sys.stderr)
+    return 0
+
+
+def cmd_warm(args) -> int:
+    if args.what == "kernels":
+        from .sph.warmup import warm_usual_kernels as warm
+    else:
+        from .exact.solution import warm_exact_kernels as warm
+    print(json.dumps(warm(args.out), indent=1))
+    return 0
+
+
+def cmd_summarize(args) -> int:
+    from .io import write_csv
+    from .studies.summary import build_summary, merge_summary_files, read_case_table, write_summary
+
+    if args.merge:
+        ds, tidy = merge_summary_files(args.inputs)
+    else:
+        if len(args.inputs) != 1:
+            raise _study_error("summarize: give one case table (or --merge with summary files)")
+        cases = read_case_table(args.inputs[0], args.layout)
+        ds, tidy = build_summary(cases, margin_h=args.margin_h,
+                                 reference_cells=args.reference_cells)
+    write_summary(ds, args.out)
+    if args.csv:
+        write_csv(tidy, args.csv)
+    n, ok = ds.attrs["n_cases"], ds.attrs["n_completed"]
+    print(f"sphshock summarize: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
+          + (f", {args.csv}" if args.csv else ""), file=sys.stderr)
+    return 0
+
+
+def cmd_figure(args) -> int:
+    from .figures import summary as figures
+    from .figures.profiles import profile_figure
+    from .io import read_netcdf
+
+    def needs(*names):
+        missing = [f"--{n.replace('_', '-')}" for n in names if getattr(args, n) is None]
+        if missing:
+            raise _study_error(f"figure {args.name}: give {' and '.join(missing)}")
+
+    if args.name == "momentum-drift":
+        out = figures.momentum_drift(args.inputs, args.out)
+    elif args.name == "paper-profiles":
+        needs("times")
+        out = profile_figure(read_netcdf(args.inputs[0]), args.times, args.out)
+    else:
+        ds = read_netcdf(args.inputs[0])
+        if args.name == "errors-vs-alpha-rho":
+            needs("layout", "n_per_length")
+            out = figures.errors_vs_alpha_rho(ds, args.layout, args.n_per_length, args.out,
+                                              args.measure)
+        elif args.name == "errors-vs-resolution":
+            out = figures.errors_vs_resolution(ds, args.out, args.measure)
+        elif args.name == "cost-vs-resolution":
+            out = figures.cost_vs_resolution(ds, args.out)
+        else:
+            needs("n_per_length")
+            out = figures.stability_map(ds, args.n_per_length, args.out)
+    print(f"sphshock figure: wrote {out}", file=sys.stderr)
+    return 0
+
+
+def cmd_accuracy(args) -> int:
+    import pandas as pd
+
+    from .figures.accuracy import cost_figure, effects_figure, work_precision_figure
+    from .io import read_netcdf, write_csv, write_text
+    from .studies.accuracy_summary import build, keep_fastest, text_report
+    from .studies.summary import read_case_table, write_summary
+
+    if args.step == "keep-fastest":
+        print(f"sphshock accuracy: kept {keep_fastest(args.runs, args.out)}", file=sys.stderr)
+        return 0
+    if args.step == "summarize":
+        cases = read_case_table(args.cases)
+        effects = pd.read_csv(args.effects, sep="\t") if args.effects else None
+        ds, tidy = build(cases, effects, thresholds=args.thresholds, variable=args.variable,
+                         target=args.target, fit_min_n=args.fit_min_n, cost=args.cost,
+                         margin_h=args.margin_h, reference_cells=args.reference_cells)
+        write_summary(ds, args.out)
+        if args.csv:
+            write_csv(tidy, args.csv)
+        text = text_report(ds)
+        if args.text:
+            write_text(text, args.text)
+        print(text)
+        return 0
+    ds = read_netcdf(args.summary)
+    if args.step == "table":
+        print(text_report(ds), end="")
+        return 0
+    for kind, draw in (("work_precision", work_precision_figure), ("cost", cost_figure),
+                       ("effects", effects_figure)):
+        out = getattr(args, kind)
+        if out:
+            if kind == "effects" and "effect_wall_seconds" not in ds:
+                raise _study_error(f"{args.summary}: the summary has no effect runs")
+            print(f"sphshock accuracy: wrote {draw(ds, out)}", file=sys.stderr)
+    return 0
+
+
+def cmd_stability_map(args) -> int:
+    from .figures.stability import stability_map_figure
+    from .io import read_netcdf, write_csv, write_text
+    from .studies.stability import classify, limits, limits_text
+
+    table = classify(read_netcdf(args.summary), args.measure, args.threshold)
+    lim = limits(table)
+    text = limits_text(table, lim)
+    write_csv(table, args.cases)
+    write_csv(lim, args.limits)
+    write_text(text, args.text)
+    stability_map_figure(table, lim, args.figure, args.n_per_length)
+    print(text, end="")
+    print(f"sphshock stability-map: wrote {args.cases}, {args.limits}, {args.text}, "
+          f"{args.figure}", file=sys.stderr)
+    return 0
+
+
+def cmd_treatments(args) -> int:
+    from .figures.treatments import work_precision_figure
+    from .io import read_netcdf, write_csv, write_text
+    from .studies.treatments import case_measures, headline_report
+
+    if args.headline and (args.headline_layout is None or args.headline_n is None):
+        raise _study_error("treatments: --headline needs --headline-layout and --headline-n")
+    measures = case_measures(read_netcdf(args.summary))
+    write_csv(measures, args.table)
+    work_precision_figure(measures, args.figure, layouts=args.layouts)
+    if args.headline:
+        text = headline_report(measures, args.headline_layout, args.headline_n)
+        write_text(text, args.headline)
+        print(text)
+    print(f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
+          file=sys.stderr)
+    return 0
+
+
+COMMANDS = {name.removeprefix("cmd_").replace("_", "-"): handler
+            for name, handler in dict(globals()).items() if name.startswith("cmd_")}

@@ -1,10 +1,17 @@
 # Accuracy and cost (config `accuracy:`): `snakemake -j2 accuracy_cost`, not part of `all`.
 # The resolution grid's runs are ordinary cases made by the `simulate` rule under results/runs/;
 # the effect runs (each effect switched off in turn) have their own paths. The logic is in
-# sphshock/accuracy.py.
+# sphshock/studies/accuracy.py and accuracy_summary.py.
 
-from sphshock.accuracy import (AccuracyStudy, EFFECTS_BENCHMARK_DIR, EFFECTS_DIR,
-                               EFFECTS_LOG_DIR, SWITCHES, BASELINE, effect_path_pattern)
+from sphshock.studies.accuracy import (
+    BASELINE,
+    EFFECTS_BENCHMARK_DIR,
+    EFFECTS_DIR,
+    EFFECTS_LOG_DIR,
+    SWITCHES,
+    AccuracyStudy,
+    effect_path_pattern,
+)
 
 try:
     ACCURACY = AccuracyStudy(config) if config.get("accuracy") else None
@@ -15,8 +22,6 @@ ACCURACY_DIR = "results/accuracy"
 ACCURACY_NC = "results/accuracy_cost.nc"
 ACCURACY_TEXT = "results/accuracy_cost.txt"
 ACCURACY_FIGURES = f"{ACCURACY_DIR}/figures"
-ACCURACY_SOURCES = module_sources("accuracy", "study", "summary", "summary_figures", "errors",
-                                  "exact", "plotting")
 
 
 if ACCURACY is not None:
@@ -55,10 +60,11 @@ if ACCURACY is not None:
         An unstable run writes its file (status=failed) and exits 0."""
         input:
             warm=rules.warm_numba_cache.output[0],
-            sources=RUN_SOURCES,
         output:
             effect_path_pattern(EFFECTS_DIR, ".nc"),
         params:
+            code=code_digest("run") + code_digest("accuracy"),
+            scene_digest=ACCURACY.scene_digest(ACCURACY.block["effects"]["layout"]),
             scene=lambda wildcards: shlex.quote(ACCURACY.effect_scene_source()),
             sets=lambda wildcards: ACCURACY.effect_shell_arguments(
                 ACCURACY.effect_from_wildcards(wildcards)),
@@ -83,7 +89,7 @@ if ACCURACY is not None:
             "rm -rf {output}.runs && mkdir -p {output}.runs && : > {log} && "
             "for k in $(seq {params.repeats}); do NUMBA_NUM_THREADS=1 sphshock run "
             "{params.scene} --out {output}.runs/$k.nc --accept-unstable {params.sets} "
-            ">> {log} 2>&1; done && python -m sphshock.accuracy keep-fastest "
+            ">> {log} 2>&1; done && sphshock accuracy keep-fastest "
             "{output}.runs/*.nc --out {output} >> {log} 2>&1 && rm -rf {output}.runs"
 
     rule accuracy_summary:
@@ -96,17 +102,17 @@ if ACCURACY is not None:
             benchmarks=[case.benchmark_path for case in ACCURACY.cases],
             effect_runs=[e.run_path for e in ACCURACY.effect_cases()],
             effect_benchmarks=[e.benchmark_path for e in ACCURACY.effect_cases()],
-            code=ACCURACY_SOURCES,
         output:
             nc=ACCURACY_NC,
             text=ACCURACY_TEXT,
             csv=f"{ACCURACY_DIR}/cases_errors.csv",
         params:
+            code=code_digest("accuracy"),
             options=ACCURACY.summary_arguments(config["summary"]["margin_h"]),
         log:
             "logs/accuracy/summary.log",
         shell:
-            "python -m sphshock.accuracy summarize {input.cases} --effects {input.effects} "
+            "sphshock accuracy summarize {input.cases} --effects {input.effects} "
             "{params.options} --out {output.nc} --text {output.text} "
             "--csv {output.csv} > {log} 2>&1"
 
@@ -114,17 +120,18 @@ if ACCURACY is not None:
         """Work-precision, cost against resolution, and the cost of each effect (PNG)."""
         input:
             summary=ACCURACY_NC,
-            code=module_sources("accuracy", "summary_figures", "plotting"),
         output:
             work_precision=report(f"{ACCURACY_FIGURES}/work_precision.png",
                                   category="Accuracy and cost"),
             cost=report(f"{ACCURACY_FIGURES}/cost_vs_resolution.png",
                         category="Accuracy and cost"),
             effects=report(f"{ACCURACY_FIGURES}/effects_cost.png", category="Accuracy and cost"),
+        params:
+            code=code_digest("accuracy"),
         log:
             "logs/accuracy/figures.log",
         shell:
-            "python -m sphshock.accuracy figures {input.summary} "
+            "sphshock accuracy figures {input.summary} "
             "--work-precision {output.work_precision} --cost {output.cost} "
             "--effects {output.effects} > {log} 2>&1"
 

@@ -1,16 +1,20 @@
 # Shared helpers: config validation, the study's cases, paths and wildcard constraints.
-# No physics here: the cases come from sphshock.study, the runs from the sphshock CLI.
+# No physics here: the cases come from sphshock.studies, the runs from the sphshock command.
+# Results follow the code: every rule carries `code=code_digest(verb)`, the digest of the
+# package files its `sphshock <verb>` runs (sphshock.sources reads their imports, in the
+# installed package the jobs run), and each case the digest of its own base scene.
 
 from snakemake.utils import validate
 
-validate(config, "../schemas/config.schema.yaml")
+from sphshock.studies.config import SCHEMA_PATH
+
+validate(config, str(SCHEMA_PATH))
 
 
 envvars:
     "PATH",
 
 
-import importlib.util
 import os
 import re
 import shlex
@@ -19,27 +23,29 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 from sphshock.scene import MASS_FLUX_FORMS
-from sphshock.stability import STABILITY_DIR
-from sphshock.treatments import TREATMENTS_DIR
-from sphshock.study import (AXES, NUMBER_PATTERN, Study, StudyError, module_sources,
-                            path_pattern, run_sources, BENCHMARK_DIR, LOG_DIR, RUN_DIR)
+from sphshock.sources import code_digest
+from sphshock.studies.config import StudyError
+from sphshock.studies.grid import (
+    BENCHMARK_DIR,
+    LOG_DIR,
+    NUMBER_PATTERN,
+    RUN_DIR,
+    Study,
+    path_pattern,
+)
+from sphshock.studies.stability import STABILITY_DIR
+from sphshock.studies.treatments import TREATMENTS_DIR
 
 try:
     STUDY = Study(config)
 except StudyError as err:
     raise WorkflowError(f"config: {err}")
 
-# Jobs run `sphshock` and `python` of the environment Snakemake runs in, also when that
-# environment is not activated: its bin directory goes first on the jobs' PATH.
-os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), os.environ.get("PATH", "")])
-
-# Results follow code changes: the simulation rule takes the package files a run uses
-# as input (Snakemake reruns on a changed script, not on a changed imported module).
-RUN_SOURCES = run_sources()
-SUMMARY_SOURCES = module_sources("study", "summary", "errors", "exact")
-FIGURE_SOURCES = module_sources("summary_figures", "plotting")
-HAVE_ERRORS = importlib.util.find_spec("sphshock.errors") is not None
-HAVE_PROFILE_FIGURES = importlib.util.find_spec("sphshock.figures") is not None
+# Jobs run `sphshock` of the environment Snakemake runs in, also when that environment is
+# not activated: its bin directory goes first on the jobs' PATH.
+os.environ["PATH"] = os.pathsep.join(
+    [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
+)
 
 RUN = path_pattern(RUN_DIR, ".nc")
 RUN_LOG = path_pattern(LOG_DIR, ".log")
@@ -68,12 +74,6 @@ def case_of(wildcards):
         raise WorkflowError(str(err))
 
 
-def scene_inputs(wildcards):
-    """A layout's scene file when it is a file (a built-in scene is a package source)."""
-    path = STUDY.scene_file(wildcards.layout)
-    return [path] if path else []
-
-
 def study_layouts(study=None):
     """Layouts that have cases in a study (default the main one), in the order of the config."""
     study = study or STUDY
@@ -89,8 +89,10 @@ def summarized(wildcards):
     try:
         return SUMMARIZED[wildcards.study_dir][0]
     except KeyError:
-        raise WorkflowError(f"{wildcards.study_dir}/: no study of this config is summarised "
-                            "there (is its config section missing?)")
+        raise WorkflowError(
+            f"{wildcards.study_dir}/: no study of this config is summarised "
+            "there (is its config section missing?)"
+        )
 
 
 def summarized_layouts(wildcards):
@@ -103,13 +105,13 @@ def summarized_reference_option(wildcards):
 
 def reference_cells_option(section="summary"):
     """--reference-cells of the config section, else of `summary:`, else none."""
-    cells = (config.get(section) or {}).get("reference_cells") or config["summary"].get(
-        "reference_cells")
+    cells = config[section].get("reference_cells") or config["summary"]["reference_cells"]
     return f"--reference-cells {int(cells)}" if cells else ""
 
 
 def figure_n_per_length():
-    return config["figures"].get("n_per_length", config["grids"][0]["n_per_length"][0])
+    """The figures' resolution: figures.n_per_length, or the first grid's first."""
+    return config["figures"].get("n_per_length") or config["grids"][0]["n_per_length"][0]
 
 
 def figure_layouts():
@@ -119,34 +121,48 @@ def figure_layouts():
 
 
 def momentum_runs():
-    return [case.run_path for case in STUDY.select(
-        n_per_length=figure_n_per_length(), alpha_rho=config["figures"]["momentum_alpha_rho"])]
+    return [
+        case.run_path
+        for case in STUDY.select(
+            n_per_length=figure_n_per_length(),
+            alpha_rho=config["figures"]["momentum_alpha_rho"],
+        )
+    ]
 
 
 def paper_case_path(alpha_rho):
-    spec = config.get("paper_profiles") or {}
-    return STUDY.case_from_wildcards({
-        "layout": spec["layout"], "n_per_length": str(spec["n_per_length"]),
-        "Ca_ratio": repr(float(spec["Ca_ratio"])),
-        "impedance_ratio": repr(float(spec["impedance_ratio"])),
-        "mass_flux_form": "paper", "alpha_rho": repr(float(alpha_rho))}).run_path
+    spec = config["paper_profiles"]
+    return STUDY.case_from_wildcards(
+        {
+            "layout": spec["layout"],
+            "n_per_length": str(spec["n_per_length"]),
+            "Ca_ratio": repr(float(spec["Ca_ratio"])),
+            "impedance_ratio": repr(float(spec["impedance_ratio"])),
+            "mass_flux_form": "paper",
+            "alpha_rho": repr(float(alpha_rho)),
+        }
+    ).run_path
 
 
 def profile_figures():
-    if not config.get("paper_profiles") or not HAVE_PROFILE_FIGURES:
+    if not config["paper_profiles"]:
         return []
-    return [f"{FIGURES}/profiles/alpha_rho~{float(a)!r}.png"
-            for a in config["paper_profiles"]["alpha_rho"]]
+    return [
+        f"{FIGURES}/profiles/alpha_rho~{float(a)!r}.png"
+        for a in config["paper_profiles"]["alpha_rho"]
+    ]
 
 
 def summary_figures():
-    out = [f"{FIGURES}/stability_map.png", f"{FIGURES}/momentum_drift.png",
-           f"{FIGURES}/cost_vs_resolution.png"]
-    if HAVE_ERRORS:
-        out += [f"{FIGURES}/errors_vs_alpha_rho/layout~{name}.png" for name in figure_layouts()]
-        # the figure draws points run at three or more resolutions (summary_figures)
-        if any(len(grid["n_per_length"]) >= 3 for grid in config["grids"]):
-            out += [f"{FIGURES}/errors_vs_resolution.png"]
+    out = [
+        f"{FIGURES}/stability_map.png",
+        f"{FIGURES}/momentum_drift.png",
+        f"{FIGURES}/cost_vs_resolution.png",
+    ]
+    out += [f"{FIGURES}/errors_vs_alpha_rho/layout~{name}.png" for name in figure_layouts()]
+    # the figure draws points run at three or more resolutions (figures.summary)
+    if any(len(grid["n_per_length"]) >= 3 for grid in config["grids"]):
+        out += [f"{FIGURES}/errors_vs_resolution.png"]
     return out
 
 

@@ -14,7 +14,6 @@ rule figure_errors_vs_alpha_rho:
     """Plateau errors against alpha_rho, one figure per layout, one panel per material pair."""
     input:
         summary=SUMMARY_NC,
-        code=FIGURE_SOURCES,
     output:
         report(
             f"{FIGURES}/errors_vs_alpha_rho/layout~{{layout}}.png",
@@ -23,51 +22,52 @@ rule figure_errors_vs_alpha_rho:
             labels={"layout": "{layout}"},
         ),
     params:
+        code=code_digest("figure"),
         n=figure_n_per_length(),
     log:
         "logs/figures/errors_vs_alpha_rho/layout~{layout}.log",
     shell:
-        "python -m sphshock.summary_figures errors {input.summary} --layout {wildcards.layout} "
+        "sphshock figure errors-vs-alpha-rho {input.summary} --layout {wildcards.layout} "
         "--n-per-length {params.n} --out {output} > {log} 2>&1"
 
 
 rule figure_errors_vs_resolution:
     input:
         summary=SUMMARY_NC,
-        code=FIGURE_SOURCES,
     output:
         report(
             f"{FIGURES}/errors_vs_resolution.png",
             caption="../report/errors_vs_resolution.rst",
             category="Resolution and cost",
         ),
+    params:
+        code=code_digest("figure"),
     log:
         "logs/figures/errors_vs_resolution.log",
     shell:
-        "python -m sphshock.summary_figures errors-resolution {input.summary} "
-        "--out {output} > {log} 2>&1"
+        "sphshock figure errors-vs-resolution {input.summary} --out {output} > {log} 2>&1"
 
 
 rule figure_cost_vs_resolution:
     input:
         summary=SUMMARY_NC,
-        code=FIGURE_SOURCES,
     output:
         report(
             f"{FIGURES}/cost_vs_resolution.png",
             caption="../report/cost_vs_resolution.rst",
             category="Resolution and cost",
         ),
+    params:
+        code=code_digest("figure"),
     log:
         "logs/figures/cost_vs_resolution.log",
     shell:
-        "python -m sphshock.summary_figures cost {input.summary} --out {output} > {log} 2>&1"
+        "sphshock figure cost-vs-resolution {input.summary} --out {output} > {log} 2>&1"
 
 
 rule figure_stability_map:
     input:
         summary=SUMMARY_NC,
-        code=FIGURE_SOURCES,
     output:
         report(
             f"{FIGURES}/stability_map.png",
@@ -75,38 +75,36 @@ rule figure_stability_map:
             category="Stability and conservation",
         ),
     params:
+        code=code_digest("figure"),
         n=figure_n_per_length(),
     log:
         "logs/figures/stability_map.log",
     shell:
-        "python -m sphshock.summary_figures stability {input.summary} "
-        "--n-per-length {params.n} --out {output} > {log} 2>&1"
+        "sphshock figure stability-map {input.summary} --n-per-length {params.n} "
+        "--out {output} > {log} 2>&1"
 
 
 rule figure_momentum_drift:
     input:
         runs=momentum_runs(),
-        code=FIGURE_SOURCES,
     output:
         report(
             f"{FIGURES}/momentum_drift.png",
             caption="../report/momentum_drift.rst",
             category="Stability and conservation",
         ),
+    params:
+        code=code_digest("figure"),
     log:
         "logs/figures/momentum_drift.log",
     shell:
-        "python -m sphshock.summary_figures momentum {input.runs} --out {output} > {log} 2>&1"
+        "sphshock figure momentum-drift {input.runs} --out {output} > {log} 2>&1"
 
 
 rule figure_paper_profiles:
-    """Profiles of the paper's benchmark (Figs. 2-6) through sphshock.figures.profile_figure.
-
-    Only requested by `all` when sphshock.figures exists, so the DAG works without it.
-    """
+    """Profiles of the paper's benchmark (Figs. 2-6) of one run."""
     input:
         run=lambda wildcards: paper_case_path(wildcards.alpha_rho),
-        code=module_sources("summary_figures", "figures", "plotting"),
     output:
         report(
             f"{FIGURES}/profiles/alpha_rho~{{alpha_rho}}.png",
@@ -115,9 +113,10 @@ rule figure_paper_profiles:
             labels={"alpha_rho": "{alpha_rho}"},
         ),
     params:
-        times=" ".join(repr(float(t)) for t in (config.get("paper_profiles") or {}).get("times", [])),
+        code=code_digest("figure"),
+        times=" ".join(repr(float(t)) for t in (config["paper_profiles"] or {}).get("times", [])),
     log:
         "logs/figures/profiles/alpha_rho~{alpha_rho}.log",
     shell:
-        "python -m sphshock.summary_figures profiles {input.run} --times {params.times} "
+        "sphshock figure paper-profiles {input.run} --times {params.times} "
         "--out {output} > {log} 2>&1"

@@ -2,11 +2,12 @@
 
 
 rule warm_numba_cache:
-    """Compile the Numba kernels once, before any simulation starts (cache in sphshock/__pycache__)."""
-    input:
-        RUN_SOURCES,
+    """Compile the Numba kernels once, before any simulation starts (cache in the package's
+    __pycache__)."""
     output:
         "results/numba_cache_warm.json",
+    params:
+        code=code_digest("warm"),
     log:
         "logs/warm_numba_cache.log",
     benchmark:
@@ -15,7 +16,7 @@ rule warm_numba_cache:
         mem_mb=2000,
         runtime=15,
     shell:
-        "python -m sphshock.study warm --out {output} > {log} 2>&1"
+        "sphshock warm kernels --out {output} > {log} 2>&1"
 
 
 rule simulate:
@@ -23,13 +24,13 @@ rule simulate:
     input:
         # not ancient(): with it, Snakemake 9.27 drops the rest of the DAG when the flag must
         # be re-made. The flag's content is deterministic, so re-making it (same checksum)
-        # does not make the runs stale; a change of the sources does.
+        # does not make the runs stale; a change of the code or of the case's scene does.
         warm=rules.warm_numba_cache.output[0],
-        sources=RUN_SOURCES,
-        scene=scene_inputs,
     output:
         RUN,
     params:
+        code=code_digest("run"),
+        scene_digest=lambda wildcards: STUDY.scene_digest(wildcards.layout),
         scene=lambda wildcards: shlex.quote(STUDY.scene_source(wildcards.layout)),
         sets=lambda wildcards: STUDY.shell_arguments(case_of(wildcards)),
     log:

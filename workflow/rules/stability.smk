@@ -1,9 +1,9 @@
 # The stability map (config `stability:`): `snakemake -j2 stability_map`, not part of `all`.
 # Its cases are ordinary runs (results/runs/, made by the `simulate` rule); their summary is
-# made by the rules of summarize.smk (per layout, then merged); sphshock/stability.py
+# made by the rules of summarize.smk (per layout, then merged); `sphshock stability-map`
 # classifies the cases, reads off the limiting density ratio per alpha_rho and draws the map.
 
-from sphshock.stability import STABILITY_DIR, stability_study
+from sphshock.studies.stability import stability_study
 
 try:
     STABILITY = stability_study(config) if config.get("stability") else None
@@ -11,12 +11,10 @@ except StudyError as err:
     raise WorkflowError(f"config: stability: {err}")
 
 STABILITY_SUMMARY = f"{STABILITY_DIR}/summary.nc"
-STABILITY_SOURCES = module_sources("stability", "study", "summary", "summary_figures", "errors",
-                                   "exact", "plotting")
 
 
 if STABILITY is not None:
-    SUMMARIZED[STABILITY_DIR] = (STABILITY, "stability")      # summary: summarize.smk
+    SUMMARIZED[STABILITY_DIR] = (STABILITY, "stability")  # summary: summarize.smk
 
     localrules:
         stability_map,
@@ -26,19 +24,19 @@ if STABILITY is not None:
         (printed, and in limits.txt), and the map."""
         input:
             summary=STABILITY_SUMMARY,
-            code=STABILITY_SOURCES,
         output:
             cases=f"{STABILITY_DIR}/cases.csv",
             limits=f"{STABILITY_DIR}/limits.csv",
             text=f"{STABILITY_DIR}/limits.txt",
             figure=f"{STABILITY_DIR}/figures/stability_map.png",
         params:
+            code=code_digest("stability-map"),
             measure=config["stability"]["measure"],
             threshold=config["stability"]["threshold"],
             n=config["stability"].get("n_per_length") or STABILITY.cases[0].n_per_length,
         log:
             "logs/stability/map.log",
         shell:
-            "python -m sphshock.stability map {input.summary} --measure {params.measure} "
+            "sphshock stability-map {input.summary} --measure {params.measure} "
             "--threshold {params.threshold} --n-per-length {params.n} --cases {output.cases} "
             "--limits {output.limits} --text {output.text} --figure {output.figure} 2> {log}"

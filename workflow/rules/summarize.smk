@@ -28,15 +28,15 @@ rule case_table:
 
 
 rule warm_exact_cache:
-    """Compile the Numba kernels of sphshock.exact once, before the parallel summaries."""
-    input:
-        module_sources("exact"),
+    """Compile the Numba kernels of the exact solutions once, before the parallel summaries."""
     output:
         "results/numba_exact_warm.json",
+    params:
+        code=code_digest("warm"),
     log:
         "logs/warm_exact_cache.log",
     shell:
-        "python -m sphshock.study warm-exact --out {output} > {log} 2>&1"
+        "sphshock warm exact --out {output} > {log} 2>&1"
 
 
 rule case_table_layout:
@@ -54,42 +54,49 @@ rule case_table_layout:
 rule summarize_layout:
     """Runs, benchmarks and error tables of one layout -> one partial summary."""
     input:
-        warm=rules.warm_exact_cache.output if HAVE_ERRORS else [],
+        warm=rules.warm_exact_cache.output,
         cases="{study_dir}/summary/cases/layout~{layout}.tsv",
-        runs=lambda wildcards: [case.run_path for case in
-                                summarized(wildcards).select(layout=wildcards.layout)],
-        benchmarks=lambda wildcards: [case.benchmark_path for case in
-                                      summarized(wildcards).select(layout=wildcards.layout)],
-        code=SUMMARY_SOURCES,
+        runs=lambda wildcards: [
+            case.run_path for case in summarized(wildcards).select(layout=wildcards.layout)
+        ],
+        benchmarks=lambda wildcards: [
+            case.benchmark_path
+            for case in summarized(wildcards).select(layout=wildcards.layout)
+        ],
     output:
         nc="{study_dir}/summary/layout~{layout}.nc",
         csv="{study_dir}/summary/layout~{layout}.csv",
     params:
+        code=code_digest("summarize"),
         margin_h=config["summary"]["margin_h"],
         reference=lambda wildcards: summarized_reference_option(wildcards),
     log:
         "logs/summarize/{study_dir}/layout~{layout}.log",
     shell:
-        "python -m sphshock.summary {input.cases} "
-        "--out {output.nc} --csv {output.csv} --margin-h {params.margin_h} {params.reference} "
-        "> {log} 2>&1"
+        "sphshock summarize {input.cases} --out {output.nc} --csv {output.csv} "
+        "--margin-h {params.margin_h} {params.reference} > {log} 2>&1"
 
 
 rule summarize:
     """All layouts' summaries -> DIR/summary.nc (grid axes as dimensions) and a tidy CSV."""
     input:
-        nc=lambda wildcards: expand("{study_dir}/summary/layout~{layout}.nc",
-                                    study_dir=wildcards.study_dir,
-                                    layout=summarized_layouts(wildcards)),
-        csv=lambda wildcards: expand("{study_dir}/summary/layout~{layout}.csv",
-                                     study_dir=wildcards.study_dir,
-                                     layout=summarized_layouts(wildcards)),
-        code=SUMMARY_SOURCES,
+        nc=lambda wildcards: expand(
+            "{study_dir}/summary/layout~{layout}.nc",
+            study_dir=wildcards.study_dir,
+            layout=summarized_layouts(wildcards),
+        ),
+        csv=lambda wildcards: expand(
+            "{study_dir}/summary/layout~{layout}.csv",
+            study_dir=wildcards.study_dir,
+            layout=summarized_layouts(wildcards),
+        ),
     output:
         nc="{study_dir}/summary.nc",
         csv="{study_dir}/summary.csv",
+    params:
+        code=code_digest("summarize"),
     log:
         "logs/summarize/{study_dir}/merge.log",
     shell:
-        "python -m sphshock.summary --merge {input.nc} --out {output.nc} --csv {output.csv} "
+        "sphshock summarize --merge {input.nc} --out {output.nc} --csv {output.csv} "
         "> {log} 2>&1"

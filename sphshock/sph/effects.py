@@ -11,8 +11,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 
-from . import kernels
-from .scene import Scene
+from sphshock.scene import Scene
 
 EFFECTS = ("variable_h", "viscosity", "mass_flux")
 # The forms of the mass-flux effect (scene.MASS_FLUX_FORMS), each its own kernel switch
@@ -30,14 +29,14 @@ class EffectsPlan:
     reasons: dict
     mass_flux_form: str = "paper"
 
-    def kernel_flags(self) -> tuple:
-        """The switches in the form the kernels take (kernels.ON / kernels.OFF):
-        variable_h, viscosity, the term (23), the relaxation to the spacing density, and
-        delta-SPH. The `volume` form is (23) plus the relaxation."""
+    def switches(self) -> dict:
+        """The kernel switches this plan decides (`kernels.SWITCHES` but omega_volume, which
+        numerics.omega decides): variable_h, viscosity, the term (23), the relaxation to
+        the spacing density, and delta-SPH. The `volume` form is (23) plus the relaxation."""
         form = self.mass_flux_form if self.mass_flux else None
-        switches = (self.variable_h, self.viscosity, form in ("paper", "volume"),
-                    form == "volume", form == "delta")
-        return tuple(kernels.ON if on else kernels.OFF for on in switches)
+        return {"variable_h": self.variable_h, "viscosity": self.viscosity,
+                "mass_flux": form in ("paper", "volume"),
+                "spacing_relaxation": form == "volume", "delta_diffusion": form == "delta"}
 
     def as_dict(self) -> dict:
         plan = {name: {"on": getattr(self, name), "reason": self.reasons[name]}
@@ -112,7 +111,7 @@ def predicted_compression(scene: Scene) -> float:
     From the exact two-material Riemann problem of each pair of approaching
     layers (u_k > u_l), both at rest density: the pre-analysis of the impact.
     """
-    from .exact import MaterialState, riemann
+    from sphshock.exact.riemann import MaterialState, riemann
 
     largest = 0.0
     for k, l in _approaching_layers(scene):

@@ -34,22 +34,19 @@ with matplotlib (Agg), imported only there.
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import read_netcdf, write_csv, write_text
-from .study import AXES, Study, density_ratio
+from .grid import AXES, Study, density_ratio
 
 STABILITY_DIR = "results/stability"
 # the axes the map is drawn over; any other case axis (e.g. an interface treatment) names
 # its own panels
-_MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
+MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
 CATEGORIES = ("stable", "inaccurate", "unstable", "unmeasured")
 COLORS = {"stable": "#27ae60", "inaccurate": "#f39c12", "unstable": "#c0392b",
           "unmeasured": "#95a5a6", "not run": "#ececec"}
@@ -77,7 +74,7 @@ def stability_study(config: dict, workdir: str | Path = ".") -> Study:
 def classify(ds: xr.Dataset, measure: str = "p_mean_rel_error",
              threshold: float = 0.1) -> pd.DataFrame:
     """One row per case of a summary: its axes, density ratio, status, error and category."""
-    from .summary_figures import worst_over_table
+    from sphshock.analysis.selection import worst_over_table
     names = [n for n in ("completed", "failure_time", "failure_criterion", "t_reached",
                          "errors_status") if n in ds]
     frame = ds[names].to_dataframe().reset_index()
@@ -121,7 +118,7 @@ def limits(table: pd.DataFrame) -> pd.DataFrame:
     """
     rows = []
     # every case axis except the impedance ratio, which the density ratio replaces here
-    keys = ["layout", "n_per_length", *[a for a in AXES if a not in _MAIN_AXES], "alpha_rho",
+    keys = ["layout", "n_per_length", *[a for a in AXES if a not in MAIN_AXES], "alpha_rho",
             "Ca_ratio"]
     for key, group in table.groupby(keys, sort=True):
         equal = group[np.isclose(group["density_ratio"], 1.0)]
@@ -188,7 +185,7 @@ def _reach(order, up_to, fail_at) -> str:
 def answer_lines(lim: pd.DataFrame) -> list[str]:
     """The one-line answers: per alpha_rho, the largest density ratio of each order (per value
     of any further case axis that varies, e.g. the interface treatment)."""
-    extra = [a for a in AXES if a not in _MAIN_AXES and a in lim and lim[a].nunique() > 1]
+    extra = [a for a in AXES if a not in MAIN_AXES and a in lim and lim[a].nunique() > 1]
     if extra:
         lines = []
         for values, part in lim.groupby(extra, sort=True):
@@ -241,114 +238,3 @@ def limits_text(table: pd.DataFrame, lim: pd.DataFrame) -> str:
         lines += ["", "Criteria that stopped the unstable runs: " + ", ".join(
             f"{n} x {c}" for c, n in kinds.value_counts().items())]
     return "\n".join(lines) + "\n"
-
-
-# --- the figure -------------------------------------------------------------------------------
-
-def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
-                         n_per_length: int | None = None) -> Path:
-    """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
-    other resolutions below, for the Ca ratios run there); cells coloured by category,
-    unstable cells with the time the run stopped."""
-    from .plotting import legend_below, pyplot, save_figure
-    plt = pyplot()
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
-    n_map = int(n_per_length or table["n_per_length"].value_counts().idxmax())
-    extra = [a for a in AXES if a not in _MAIN_AXES and a in table and table[a].nunique() > 1]
-    table = table.assign(layout=[", ".join(str(v) for v in values) for values in
-                                 zip(*(table[a] for a in ["layout", *extra]))])
-    lim = lim.assign(layout=[", ".join(str(v) for v in values) for values in
-                             zip(*(lim[a] for a in ["layout", *extra]))])
-    layouts = list(dict.fromkeys(table["layout"]))
-    alphas = sorted(table["alpha_rho"].unique())
-    ratios = sorted(table["density_ratio"].unique())
-    rows = [(n_map, c) for c in sorted(table.loc[table["n_per_length"] == n_map,
-                                                 "Ca_ratio"].unique(), reverse=True)]
-    rows += sorted({(int(n), c) for n, c in zip(table["n_per_length"], table["Ca_ratio"])
-                    if n != n_map}, key=lambda r: (r[0], -r[1]))
-    names = ["not run", *CATEGORIES]
-    cmap = ListedColormap([COLORS[n] for n in names])
-    fig, axes = plt.subplots(len(layouts), len(alphas), squeeze=False, sharex=True, sharey=True,
-                             figsize=(2.6 * len(alphas) + 1.6, 0.42 * len(rows) * len(layouts)
-                                      + 2.4))
-    index = table.set_index(["layout", "n_per_length", "Ca_ratio", "alpha_rho", "density_ratio"])
-    for r, layout in enumerate(layouts):
-        for c, alpha in enumerate(alphas):
-            ax = axes[r, c]
-            grid = np.zeros((len(rows), len(ratios)))
-            for i, (n, ca) in enumerate(rows):
-                for j, d in enumerate(ratios):
-                    key = (layout, n, ca, alpha, d)
-                    if key not in index.index:
-                        continue
-                    case = index.loc[key]
-                    grid[i, j] = names.index(case["category"])
-                    if case["category"] == "unstable":
-                        ax.text(j, i, f"{case['failure_time']:.2f}", ha="center", va="center",
-                                fontsize=6, color="white")
-                    elif case["category"] == "inaccurate":
-                        text = (f"{100 * case['error']:.0f}%" if case["error"] < 10
-                                else f">{1000:d}%")
-                        ax.text(j, i, text, ha="center", va="center", fontsize=6)
-            ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5, aspect="auto")
-            if n_map in index.index.get_level_values("n_per_length"):
-                ax.axhline(len([1 for n, _ in rows if n == n_map]) - 0.5, color="k", lw=0.8)
-            ax.set_xticks(range(len(ratios)))
-            ax.set_xticklabels([f"{d:g}" for d in ratios], rotation=60, fontsize=7)
-            ax.set_yticks(range(len(rows)))
-            ax.set_yticklabels([f"Ca {ca:g}" + ("" if n == n_map else f", n {n}")
-                                for n, ca in rows], fontsize=7)
-            ax.set_title(f"{layout}, alpha_rho = {alpha:g}", fontsize=9)
-            if r == len(layouts) - 1:
-                ax.set_xlabel("density ratio rho0(beta)/rho0(alpha)", fontsize=8)
-        axes[r, 0].set_ylabel("Ca ratio of beta", fontsize=8)
-    threshold = table.attrs.get("threshold", np.nan)
-    measure = table.attrs.get("measure", "")
-    answer = [line.strip() for line in answer_lines(lim)[:1 + len(alphas)]]
-    fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
-                 "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
-    legend_below(fig, [
-        Patch(color=COLORS["stable"], label="stable"),
-        Patch(color=COLORS["inaccurate"], label=f"completed, {measure} > {threshold:g} "
-                                                "(number: the error)"),
-        Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
-        Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
-        Patch(color=COLORS["not run"], label="not run")], ncol=3)
-    return save_figure(fig, path)
-
-
-# --- command line -------------------------------------------------------------------------------
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sphshock.stability",
-                                     description="the stability map of a summary")
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("map", help="classify the cases, read off the limits, draw the map")
-    p.add_argument("summary", type=Path, help="the stability study's summary (.nc)")
-    p.add_argument("--measure", default="p_mean_rel_error",
-                   help="error variable of the summary judged against --threshold")
-    p.add_argument("--threshold", type=float, default=0.1,
-                   help="largest worst-plateau error of a case counted accurate")
-    p.add_argument("--n-per-length", type=int, help="resolution of the map's main rows")
-    p.add_argument("--cases", type=Path, required=True, help="write the classified cases (CSV)")
-    p.add_argument("--limits", type=Path, required=True, help="write the limits (CSV)")
-    p.add_argument("--text", type=Path, required=True, help="write the answer and the limits")
-    p.add_argument("--figure", type=Path, required=True, help="draw the map (PNG)")
-    args = parser.parse_args(argv)
-    ds = read_netcdf(args.summary)
-    table = classify(ds, args.measure, args.threshold)
-    lim = limits(table)
-    text = limits_text(table, lim)
-    write_csv(table, args.cases)
-    write_csv(lim, args.limits)
-    write_text(text, args.text)
-    stability_map_figure(table, lim, args.figure, args.n_per_length)
-    print(text, end="")
-    print(f"sphshock stability: wrote {args.cases}, {args.limits}, {args.text}, {args.figure}",
-          file=sys.stderr)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

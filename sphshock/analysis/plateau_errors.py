@@ -53,9 +53,10 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from .exact import ExactSolution, exact_solutions, level_crossings
-from .io import atomic_output
-from .scene import Scene, scene_from_dict
+from sphshock.exact.solution import ExactSolution, exact_solutions
+from sphshock.exact.godunov import level_crossings
+from sphshock.io import atomic_output
+from sphshock.scene import Scene, scene_from_dict
 
 SMALL_FRACTION = 0.01
 # An interface is not measured for oscillations while a wave crosses it: the exact p varies
@@ -311,3 +312,15 @@ def write_error_table(table: xr.Dataset, out_path: str | Path) -> Path:
         else:
             table.to_dataframe().to_csv(tmp, index=False)
     return path
+
+
+def compact_table(table: xr.Dataset) -> str:
+    """The columns a reader scans first, one line per plateau, interface, shock, profile."""
+    frame = table.to_dataframe()
+    columns = {"time": "t", "label": "what", "solution": "exact", "n_particles": "n",
+               "rho_mean_rel_error": "rho mean", "rho_max_rel_error": "rho max",
+               "p_mean_rel_error": "p mean", "u_mean_rel_error": "u mean",
+               "oscillation": "oscill.", "position_error_dx": "pos err/dx",
+               "l1_rho": "L1 rho", "l1_p": "L1 p"}
+    frame = frame[[c for c in columns if c in frame]].rename(columns=columns)
+    return frame.to_string(index=False, na_rep="", float_format=lambda v: f"{v:.3g}")

@@ -21,9 +21,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from . import eos, kernels
+from sphshock import eos
+
+from . import kernels
 from .effects import EffectsPlan, plan_effects
-from .scene import Scene
+from sphshock.scene import Scene
 
 # Diagnostics are sampled every this many steps (plus at every output time).
 DIAGNOSTICS_EVERY = 50
@@ -172,8 +174,8 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
 
 
 def kernel_flags(plan: EffectsPlan, numerics) -> tuple:
-    """The kernels' compile-time switches: the plan's effects, then numerics.omega."""
-    return plan.kernel_flags() + (kernels.ON if numerics.omega == "volume" else kernels.OFF,)
+    """The kernels' compile-time switches: the plan's effects and numerics.omega."""
+    return kernels.switch_flags({**plan.switches(), "omega_volume": numerics.omega == "volume"})
 
 
 def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
@@ -389,7 +391,7 @@ def warm_up(flags) -> float:
 
 
 def _tiny_run(flags) -> None:
-    from .scene import scene_from_dict
+    from sphshock.scene import scene_from_dict
     tiny = scene_from_dict({
         "name": "warm-up", "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
         "layers": [{"material": "a", "x": [0.0, 0.1], "u": 1.0},

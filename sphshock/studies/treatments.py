@@ -12,19 +12,14 @@ checks the issue's headline on the paper's benchmark (`headline`).
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .effects import FORM_MEANING
-from .scene import MASS_FLUX_FORMS
-from .io import read_netcdf, write_csv, write_text
-from .study import AXES, Case, Study, StudyError
-from .summary_figures import MIN_PLATEAU_PARTICLES
+from sphshock.io import read_netcdf
+from .grid import AXES, Case, Study, StudyError
+from sphshock.analysis.selection import MIN_PLATEAU_PARTICLES
 
 TREATMENTS_DIR = "results/treatments"
 
@@ -86,79 +81,13 @@ def case_measures(ds: xr.Dataset) -> pd.DataFrame:
     return frame[[c for c in keep if c in frame.columns]].reset_index(drop=True)
 
 
-# --- the figure -----------------------------------------------------------------------------
-
-FORM_COLORS = {"paper": "tab:blue", "volume": "tab:green", "delta": "tab:orange"}
-ALPHA_MARKERS = ["o", "s", "^", "D", "v", "P"]
-
-
-def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error",
-                                                              "oscillation", "l1_rho"),
-                          layouts: list[str] | None = None) -> Path:
-    """Error against cost for every treatment, one column per layout, one row per measure.
-
-    Colour: the treatment; marker: its strength alpha_rho; the points of one (treatment,
-    alpha_rho) are joined across resolutions (n_per_length written at the finest).
-    Runs that became unstable are crosses along the top, at the time they took.
-    """
-    from .plotting import legend_below, plain_log_axes, pyplot, save_figure
-    from .summary_figures import ND
-    plt = pyplot()
-    from matplotlib.lines import Line2D
-    layouts = layouts or list(dict.fromkeys(measures["layout"]))
-    alphas = sorted(set(measures["alpha_rho"]))
-    fig, axes = plt.subplots(len(rows), len(layouts), figsize=(5.0 * len(layouts),
-                                                              3.2 * len(rows) + 1.8),
-                             squeeze=False)
-    for col, layout in enumerate(layouts):
-        here = measures[measures["layout"] == layout]
-        for row, name in enumerate(rows):
-            ax = axes[row, col]
-            for (form, alpha), group in here.groupby(["mass_flux_form", "alpha_rho"]):
-                group = group.sort_values("n_per_length")
-                ok = group[group["completed"] == 1]
-                marker = ALPHA_MARKERS[alphas.index(alpha) % len(ALPHA_MARKERS)]
-                color = FORM_COLORS.get(form, "k")
-                ax.loglog(ok[COST], ok[name], marker=marker, color=color, lw=1.2, ms=5)
-                bad = group[group["completed"] != 1]
-                ax.plot(bad[COST], np.full(len(bad), 0.97), "x", color=color, ms=7, mew=1.6,
-                        transform=ax.get_xaxis_transform())
-                if len(ok) and row == 0:
-                    last = ok.iloc[-1]
-                    ax.annotate(f"n={int(last['n_per_length'])}", (last[COST], last[name]),
-                                fontsize=7, textcoords="offset points", xytext=(3, 3),
-                                color=color)
-            ax.grid(True, which="both", alpha=0.25)
-            plain_log_axes(ax)
-            ax.set_xlabel("CPU time of the run (s)")
-            if col == 0:
-                ax.set_ylabel(f"{MEASURES[name][2]} ({ND})", fontsize=9)
-            if row == 0:
-                n_range = sorted(set(here["n_per_length"]))
-                ax.set_title(f"layout {layout}\n(n_per_length {', '.join(map(str, n_range))})",
-                             fontsize=10)
-    handles = [Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3,
-                      label=f"{f}: {FORM_MEANING[f]}")
-               for f in MASS_FLUX_FORMS if f in set(measures["mass_flux_form"])]
-    handles += [Line2D([], [], color="grey", marker=ALPHA_MARKERS[k % len(ALPHA_MARKERS)],
-                       ls="", label=f"alpha_rho {a:g}") for k, a in enumerate(alphas)]
-    handles += [Line2D([], [], color="grey", marker="x", ls="",
-                       label="became unstable (at its CPU time)")]
-    handles += [Line2D([], [], ls="", label=f"{MEASURES[r][2]}: {MEANINGS[r]}") for r in rows]
-    fig.suptitle("Interface treatments on the work-precision plane: error against cost "
-                 "(lower left is better; each line: one treatment and strength, resolution "
-                 "rising along it)", fontsize=10)
-    legend_below(fig, handles, top=0.97)
-    return save_figure(fig, path)
-
-
-# --- the issue's headline on the paper's benchmark -------------------------------------------
+# --- the headline on the paper's benchmark -------------------------------------------
 
 def headline(run_path, margins=(4.0, 10.0)) -> list[dict]:
     """Signed mean errors of rho and p on the first plateau at t = 0.1 (both sides of the
     gamma|alpha contact) and on both sides of the alpha|beta interface at t = 0.2, for
     plateau margins of a few and of many smoothing lengths."""
-    from .errors import error_table
+    from sphshock.analysis.plateau_errors import error_table
     ds = read_netcdf(run_path)
     out = []
     for margin in margins:
@@ -200,43 +129,18 @@ def headline_text(results: dict, oscillation: dict, layout: str, n_per_length: i
     return "\n".join(lines) + "\n"
 
 
-# --- command line -----------------------------------------------------------------------------
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sphshock.treatments",
-                                     description="compare the interface treatments of a study")
-    parser.add_argument("summary", type=Path, help="the treatments summary (.nc)")
-    parser.add_argument("--figure", type=Path, required=True, help="work-precision PNG")
-    parser.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
-    parser.add_argument("--headline", type=Path, help="headline text file (paper's benchmark)")
-    parser.add_argument("--headline-layout", default="sandwich")
-    parser.add_argument("--headline-n", type=int, default=400)
-    parser.add_argument("--layouts", nargs="+", help="layouts in the order of the figure")
-    args = parser.parse_args(argv)
-
-    ds = read_netcdf(args.summary)
-    measures = case_measures(ds)
-    write_csv(measures, args.table)
-    work_precision_figure(measures, args.figure, layouts=args.layouts)
-    if args.headline:
-        chosen = measures[(measures["layout"] == args.headline_layout)
-                          & (measures["n_per_length"] == args.headline_n)
-                          & (measures["completed"] == 1)]
-        results, oscillation = {}, {}
-        for _, row in chosen.sort_values(["mass_flux_form", "alpha_rho"]).iterrows():
-            case = Case(row["layout"], int(row["n_per_length"]), float(row["Ca_ratio"]),
-                        float(row["impedance_ratio"]), float(row["alpha_rho"]),
-                        mass_flux_form=row["mass_flux_form"])
-            key = f"{row['mass_flux_form']} alpha_rho={row['alpha_rho']:g}"
-            results[key] = headline(case.run_path)
-            oscillation[key] = float(row["oscillation"])
-        text = headline_text(results, oscillation, args.headline_layout, args.headline_n)
-        write_text(text, args.headline)
-        print(text)
-    print(f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
-          file=sys.stderr)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def headline_report(measures: pd.DataFrame, layout: str, n_per_length: int) -> str:
+    """The headline text of the completed cases of one layout and resolution: per treatment
+    and alpha_rho the plateau errors of `headline` and the interface oscillation."""
+    chosen = measures[(measures["layout"] == layout)
+                      & (measures["n_per_length"] == n_per_length)
+                      & (measures["completed"] == 1)]
+    results, oscillation = {}, {}
+    for _, row in chosen.sort_values(["mass_flux_form", "alpha_rho"]).iterrows():
+        case = Case(row["layout"], int(row["n_per_length"]), float(row["Ca_ratio"]),
+                    float(row["impedance_ratio"]), float(row["alpha_rho"]),
+                    mass_flux_form=row["mass_flux_form"])
+        key = f"{row['mass_flux_form']} alpha_rho={row['alpha_rho']:g}"
+        results[key] = headline(case.run_path)
+        oscillation[key] = float(row["oscillation"])
+    return headline_text(results, oscillation, layout, n_per_length)

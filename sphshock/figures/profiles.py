@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .errors import run_scene
-from .exact import exact_solutions, wave_pattern
-from .plotting import pyplot, save_figure
+from sphshock.analysis.plateau_errors import run_scene
+from sphshock.exact.solution import exact_solutions
+from sphshock.exact.waves import wave_pattern
+from .style import pyplot, save_figure
 
 plt = pyplot()
 

@@ -38,21 +38,19 @@ workflow calls it.
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import itertools
 import json
 import math
 import re
 import shlex
-import sys
 import warnings
 from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
 
-from .scene import (MASS_FLUX_FORMS, Scene, SceneError, builtin_names, load_scene,
-                    scene_from_dict)
+from .config import StudyError, validated
+from sphshock.scene import MASS_FLUX_FORMS, Scene, SceneError, builtin_names, load_scene, scene_from_dict
 
 AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "mass_flux_form", "alpha_rho")
 FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
@@ -74,10 +72,6 @@ NUMBER_PATTERN = r"[0-9]+(\.[0-9]+)?(e[-+][0-9]+)?"
 # Cost model for the scheduler's runtime request (SLURM): particle-steps per second
 # a job is assumed to reach at least (the kernels reach ~1e7 on one core).
 ASSUMED_PARTICLE_STEPS_PER_SECOND = 2.0e6
-
-
-class StudyError(ValueError):
-    """A config that cannot be expanded into runnable cases, with the reasons."""
 
 
 # --- values and paths --------------------------------------------------------------------
@@ -188,7 +182,7 @@ def write_table(records: list[dict], path: str | Path, log: str | Path | None = 
     """Records as a tab-separated table, written atomically; `log` gets a line saying how
     many `what` it holds."""
     import pandas as pd
-    from .io import write_csv
+    from sphshock.io import write_csv
     write_csv(pd.DataFrame(records, columns=columns), path, sep="\t")
     if log:
         Path(log).parent.mkdir(parents=True, exist_ok=True)
@@ -226,9 +220,9 @@ class Study:
     """
 
     def __init__(self, config: dict, workdir: str | Path = "."):
-        self.config = config
+        self.config = validated(config)
         self.workdir = Path(workdir)
-        self.layouts = dict(config["layouts"])
+        self.layouts = dict(self.config["layouts"])
         self._check_references()
         self.cases, self.grids_of = self._expand()
         self.check_scenes()
@@ -266,7 +260,7 @@ class Study:
         for grid in self.config["grids"]:
             for layout, n, ca, form, alpha in itertools.product(
                     grid["layout"], grid["n_per_length"], grid["Ca_ratio"],
-                    grid.get("mass_flux_form", [DEFAULT_FORM]), grid["alpha_rho"]):
+                    grid["mass_flux_form"], grid["alpha_rho"]):
                 ca = float(ca)
                 if "density_ratio" in grid:
                     zs = [impedance_ratio(ca, float(d)) for d in grid["density_ratio"]]
@@ -329,6 +323,11 @@ class Study:
                 raise StudyError(f"layouts.{name}.scene: {err}") from None
         return out
 
+    def scene_digest(self, layout: str) -> str:
+        """A fingerprint of the layout's base scene as validated (a Snakemake param: a
+        case reruns when its own scene changes, not when a comment or another scene does)."""
+        return digest(self._base_scenes[layout].model_dump(mode="json"))
+
     def layer_list(self, layout: str) -> list[dict] | None:
         """The layers a layout puts in place of its scene's, or None to keep them."""
         spec = self.layouts[layout]
@@ -339,7 +338,7 @@ class Study:
         stack = spec["stack"]
         x0, x1 = (float(v) for v in stack["x"])
         count = int(stack["layers"])
-        materials = list(stack.get("materials", [OUTER, INNER]))
+        materials = list(stack["materials"])
         kept = [layer.model_dump(mode="json") for layer in self._base_scenes[layout].layers
                 if layer.x[1] <= x0]
         edges = [round(x0 + k * (x1 - x0) / count, 12) for k in range(count + 1)]
@@ -363,9 +362,9 @@ class Study:
         out["numerics.alpha_rho"] = case.alpha_rho
         out["effects.mass_flux_form"] = case.mass_flux_form
         out["numerics.dt"] = None
-        out["numerics.cfl"] = float(self.config.get("time_step", {}).get("cfl", 0.1))
+        out["numerics.cfl"] = float(self.config["time_step"]["cfl"])
         out.update(self.layouts[case.layout].get("overrides") or {})
-        out.update(self.config.get("overrides") or {})
+        out.update(self.config["overrides"])
         return out
 
     def set_arguments(self, case: Case) -> list[str]:
@@ -477,107 +476,3 @@ def module_sources(*names: str) -> list[str]:
     """Absolute paths of the named package modules that exist (e.g. summary, errors)."""
     root = Path(__file__).resolve().parent
     return [str(root / f"{name}.py") for name in names if (root / f"{name}.py").exists()]
-
-
-# --- Numba warm-up ----------------------------------------------------------------------
-
-def warm_numba_cache(out: str | Path | None = None, forms=("paper",)) -> dict:
-    """Compile (or load) the kernels of the usual effect combinations, once.
-
-    The 8 combinations of variable_h, viscosity and mass_flux (off, or on in each of
-    `forms`; by default the paper's form) with the paper's Omega: compiling them (~15 s
-    from a cold cache) before the simulations start means that the usual jobs only read
-    the cache. The other treatments and numerics.omega = volume compile on first use
-    (~2 s each). `solver.warm_up` holds a file lock while compiling, so concurrent jobs
-    (or a warm-up and a job started by hand) never write the cache together.
-    """
-    import time
-    from .effects import EffectsPlan
-    from .scene import Numerics
-    from .solver import kernel_flags, warm_up
-    timings = {}
-    start = time.perf_counter()
-    for variable_h, viscosity, form in itertools.product(
-            (True, False), (True, False), (None, *forms)):
-        plan = EffectsPlan(variable_h, viscosity, form is not None, {},
-                           mass_flux_form=form or "paper")
-        name = (f"variable_h={'on' if variable_h else 'off'},"
-                f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}")
-        timings[name] = warm_up(kernel_flags(plan, Numerics()))    # the default numerics
-    report = {"total_seconds": time.perf_counter() - start, "variants": timings}
-    if out:
-        # the flag file holds no timings: re-making it gives the same bytes (Snakemake
-        # compares checksums, so a re-made flag does not make the runs stale)
-        import numba
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.tmp")
-        tmp.write_text(json.dumps({"numba": numba.__version__, "variants": sorted(timings)},
-                                  indent=1) + "\n")
-        tmp.replace(out)
-    return report
-
-
-def warm_exact_cache(out: str | Path | None = None) -> dict:
-    """Compile (or load) the Numba kernels of `sphshock.exact` once, before the summaries.
-
-    The per-layout summaries run in parallel and each needs the Riemann solver and the
-    Godunov reference; compiled here first, they only read Numba's cache (which writes
-    its files through unique temporary names, so a race would only waste time).
-    """
-    import time
-    from . import exact
-    start = time.perf_counter()
-    exact.exact_solutions("zisis2013", [0.1, 0.35], n_cells=200)
-    report = {"total_seconds": time.perf_counter() - start}
-    if out:
-        import numba
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.tmp")
-        tmp.write_text(json.dumps({"numba": numba.__version__, "warmed": "sphshock.exact"},
-                                  indent=1) + "\n")
-        tmp.replace(out)
-    return report
-
-
-# --- command line (python -m sphshock.study) ----------------------------------------------
-
-def _load_config(path) -> dict:
-    import yaml
-    return yaml.safe_load(Path(path).read_text())
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sphshock.study",
-                                     description="expand a workflow config into cases")
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("cases", help="print the cases of a config (no schema defaults applied)")
-    p.add_argument("config", type=Path)
-    p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
-    p = sub.add_parser("warm", help="compile the Numba kernels of the usual effect combinations")
-    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
-    p = sub.add_parser("warm-exact", help="compile the Numba kernels of sphshock.exact")
-    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
-    args = parser.parse_args(argv)
-    if args.command in ("warm", "warm-exact"):
-        warm = warm_numba_cache if args.command == "warm" else warm_exact_cache
-        print(json.dumps(warm(args.out), indent=1))
-        return 0
-    try:
-        study = Study(_load_config(args.config), workdir=Path.cwd())
-    except StudyError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    for case in study.cases:
-        if args.commands:
-            print(f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
-                  f"--accept-unstable {study.shell_arguments(case)}")
-        else:
-            print(case.run_path)
-    print(f"{len(study.cases)} cases", file=sys.stderr)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

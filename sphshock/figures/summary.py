@@ -20,17 +20,16 @@ Everything is non-dimensional except times of computation (seconds). Run as
 
 from __future__ import annotations
 
-import argparse
-import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from .io import read_netcdf
-from .plotting import legend_below, pyplot, save_figure
-from .study import AXES, parse_stem
+from sphshock.io import read_netcdf
+from .style import legend_below, pyplot, save_figure
+from sphshock.analysis.selection import (BEST_BY, MIN_PLATEAU_PARTICLES, default_measures, one_form,
+                                        worst_over_table)
+from sphshock.studies.grid import AXES, parse_stem
 
 ND = "non-dimensional"
 UNSTABLE_COLOR = "#c0392b"
@@ -38,63 +37,6 @@ UNSTABLE_COLOR = "#c0392b"
 
 def _fmt(value) -> str:
     return f"{float(value):g}"
-
-
-def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
-    """The summary at one interface treatment (mass_flux_form), that axis dropped.
-
-    The figures of the sweep compare alpha_rho, ratios and layouts for one treatment;
-    the treatments are compared side by side by `sphshock.treatments`."""
-    if "mass_flux_form" not in ds.dims:
-        return ds
-    forms = [str(f) for f in ds["mass_flux_form"].values]
-    if form not in forms:
-        if len(forms) != 1:
-            raise ValueError(f"the summary has no runs with mass_flux_form {form!r} "
-                             f"(it has {', '.join(forms)})")
-        form = forms[0]
-    return ds.sel(mass_flux_form=form, drop=True)
-
-
-# --- which error measures ------------------------------------------------------------------
-
-def error_variables(ds: xr.Dataset) -> list[str]:
-    """The summary's error-table variables: those over the table's keys (time, plateau)."""
-    keys = {"time", "plateau"}
-    return [name for name, var in ds.data_vars.items()
-            if keys & set(var.dims) and var.dtype.kind == "f"]
-
-
-# The measures drawn by default (names of sphshock.errors' table), and the one that picks
-# the best alpha_rho: the L1 error of the whole density profile weighs the plateau bias of
-# the mass flux against the oscillations it removes.
-DEFAULT_MEASURES = ("rho_mean_rel_error", "p_mean_rel_error", "p_max_rel_error", "oscillation",
-                    "l1_rho")
-BEST_BY = "l1_rho"
-# Plateau measures are taken over the table's headline plateaus (disturbed plateaus beside
-# a material interface) with at least this many particles in their interior: a plateau of
-# one or two particles at a free surface says little about the scheme.
-MIN_PLATEAU_PARTICLES = 5
-PREFERRED = (
-    ("rho", "mean", "rel"), ("p", "mean", "rel"), ("p", "max", "rel"), ("oscillation",),
-    ("l1", "rho"),
-)
-
-
-def default_measures(ds: xr.Dataset, limit: int = 5) -> list[str]:
-    """DEFAULT_MEASURES that the summary has; otherwise error variables matched by the
-    words of PREFERRED, otherwise the first error variables."""
-    names = error_variables(ds)
-    chosen = [name for name in DEFAULT_MEASURES if name in names]
-    if chosen:
-        return chosen[:limit]
-    for words in PREFERRED:
-        for name in names:
-            parts = name.lower().replace("-", "_").split("_")
-            if name not in chosen and all(w in parts for w in words):
-                chosen.append(name)
-                break
-    return chosen[:limit] or names[:limit]
 
 
 # Legend labels of the usual measures (others use the variable's long_name).
@@ -114,36 +56,6 @@ def _label(ds, name) -> str:
     return SHORT_LABELS.get(name) or ds[name].attrs.get("long_name", name.replace("_", " "))
 
 
-def _is_plateau_measure(name: str) -> bool:
-    return name.endswith(("_rel_error", "_bias"))
-
-
-def _sel(var: xr.DataArray, point: dict) -> xr.DataArray:
-    """`var` at the point, for the point's dimensions that `var` has."""
-    return var.sel({k: v for k, v in point.items() if k in var.dims})
-
-
-def worst_over_table(ds: xr.Dataset, name: str, point: dict | None = None) -> xr.DataArray:
-    """The largest value of an error variable over output times and table rows.
-
-    Plateau measures (``*_rel_error``) only count the headline plateaus (``headline``
-    = 1) with at least MIN_PLATEAU_PARTICLES particles measured, when the table says so.
-    """
-    point = point or {}
-    var = _sel(ds[name], point)
-    dims = [d for d in ("time", "plateau") if d in var.dims]
-    if not dims:
-        return var
-    if _is_plateau_measure(name):
-        if "headline" in ds:
-            var = var.where(_sel(ds["headline"], point) == 1)
-        if "table_n_particles" in ds:
-            var = var.where(_sel(ds["table_n_particles"], point) >= MIN_PLATEAU_PARTICLES)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return var.max(dim=dims, skipna=True)
-
-
 # --- errors against alpha_rho ----------------------------------------------------------------
 
 def _combinations(ds: xr.Dataset, selection: dict) -> list[tuple[float, float]]:
@@ -156,7 +68,7 @@ def _combinations(ds: xr.Dataset, selection: dict) -> list[tuple[float, float]]:
 
 def _material_label(ca: float, z: float, short: bool = False) -> str:
     """beta's Ca ratio, impedance ratio and the density ratio that follows."""
-    from .study import density_ratio
+    from sphshock.studies.grid import density_ratio
     d = density_ratio(ca, z)
     if short:
         return f"Ca {_fmt(ca)}, Z {_fmt(z)} (rho0 {_fmt(d)})"
@@ -443,72 +355,3 @@ def momentum_drift(run_paths: list, path) -> Path:
     fig.set_figheight(4.4 + 0.22 * rows)
     fig.tight_layout(rect=(0, 0.045 * rows * 4.4 / fig.get_figheight(), 1, 1))
     return save_figure(fig, path)
-
-
-# --- the paper's profiles (sphshock.figures of the other helper) ----------------------------------
-
-def paper_profiles(run_path, times: list[float], path) -> Path:
-    try:
-        from .figures import profile_figure
-    except ImportError as err:
-        raise RuntimeError(f"sphshock.figures is not available ({err}); the profile figures "
-                           "need it") from None
-    return profile_figure(read_netcdf(run_path), times, path)     # written atomically
-
-
-# --- command line ----------------------------------------------------------------------------------
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sphshock.summary_figures",
-                                     description="figures of a parameter study")
-    sub = parser.add_subparsers(dest="kind", required=True)
-    p = sub.add_parser("errors", help="plateau errors against alpha_rho for one layout")
-    p.add_argument("summary", type=Path)
-    p.add_argument("--layout", required=True)
-    p.add_argument("--n-per-length", type=int, required=True)
-    p.add_argument("--measure", action="append", help="error variable (repeatable)")
-    p.add_argument("--out", type=Path, required=True)
-    p = sub.add_parser("errors-resolution", help="plateau errors against resolution")
-    p.add_argument("summary", type=Path)
-    p.add_argument("--measure", action="append", help="error variable (repeatable)")
-    p.add_argument("--out", type=Path, required=True)
-    p = sub.add_parser("cost", help="cost against resolution")
-    p.add_argument("summary", type=Path)
-    p.add_argument("--out", type=Path, required=True)
-    p = sub.add_parser("stability", help="stability map")
-    p.add_argument("summary", type=Path)
-    p.add_argument("--n-per-length", type=int, required=True)
-    p.add_argument("--out", type=Path, required=True)
-    p = sub.add_parser("momentum", help="momentum drift of runs")
-    p.add_argument("runs", type=Path, nargs="*", help="run files (or --runs-from)")
-    p.add_argument("--runs-from", type=Path, help="a text file with one run path per line")
-    p.add_argument("--out", type=Path, required=True)
-    p = sub.add_parser("profiles", help="the paper's profile figure of one run")
-    p.add_argument("run", type=Path)
-    p.add_argument("--times", type=float, nargs="+", required=True)
-    p.add_argument("--out", type=Path, required=True)
-    args = parser.parse_args(argv)
-
-    if args.kind == "momentum":
-        runs = list(args.runs)
-        if args.runs_from:
-            runs += [Path(line) for line in args.runs_from.read_text().split() if line]
-        out = momentum_drift(runs, args.out)
-    elif args.kind == "profiles":
-        out = paper_profiles(args.run, args.times, args.out)
-    else:
-        ds = read_netcdf(args.summary)
-        if args.kind == "errors":
-            out = errors_vs_alpha_rho(ds, args.layout, args.n_per_length, args.out, args.measure)
-        elif args.kind == "errors-resolution":
-            out = errors_vs_resolution(ds, args.out, args.measure)
-        elif args.kind == "cost":
-            out = cost_vs_resolution(ds, args.out)
-        else:
-            out = stability_map(ds, args.n_per_length, args.out)
-    print(f"sphshock figures: wrote {out}", file=sys.stderr)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

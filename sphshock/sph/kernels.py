@@ -2,7 +2,7 @@
 
 Only arrays and scalars cross into these functions; no files, no xarray.
 All kernels live in this one module because Numba's cache does not notice a
-change in a jitted function of another module (STYLE.md).
+change in a jitted function of another module.
 
 Effect switches are passed as *types*, not values: ``ON = (1,)`` and
 ``OFF = ()`` are tuples of different types, so Numba compiles (and caches) one
@@ -18,6 +18,9 @@ from numba import njit
 
 ON = (1,)
 OFF = ()
+# The compile-time switches, in the order `compute_rates` and `advance` take them last.
+SWITCHES = ("variable_h", "viscosity", "mass_flux", "spacing_relaxation", "delta_diffusion",
+            "omega_volume")
 
 SQRT_PI = math.sqrt(math.pi)
 INV_SQRT_PI = 1.0 / SQRT_PI
@@ -31,6 +34,17 @@ STATUS_ORDER = 4
 STATUS_NAMES = {STATUS_NONFINITE: "non-finite value", STATUS_RHO: "density rho <= 0",
                 STATUS_H: "smoothing length h <= 0",
                 STATUS_ORDER: "particle order in x lost (x[i+1] <= x[i])"}
+
+
+def switch_flags(switches: dict) -> tuple:
+    """The switches as the kernels take them (ON or OFF), in the order of SWITCHES.
+
+    `switches` maps every name of SWITCHES to a truth value; a missing or unknown name is
+    an error, so a switch can never be passed in the wrong place.
+    """
+    if set(switches) != set(SWITCHES):
+        raise ValueError(f"kernel switches {sorted(switches)}: give exactly {', '.join(SWITCHES)}")
+    return tuple(ON if switches[name] else OFF for name in SWITCHES)
 
 
 @njit(cache=True, error_model="numpy")
@@ -331,7 +345,7 @@ def check_particle(x, rho, u, h, i):
 
 
 @njit(cache=True, error_model="numpy")
-def state_is_sound(x, rho, u, h):
+def state_is_valid(x, rho, u, h):
     """True when no particle violates a stability criterion (branch-free, fast)."""
     ok = True
     for i in range(x.size):
@@ -366,7 +380,7 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
             u[i] = u_half[i] + half * du_prev[i]
             if len(variable_h):
                 h[i] = eta * mass[i] / rho[i]
-        if not state_is_sound(x, rho, u, h):
+        if not state_is_valid(x, rho, u, h):
             for i in range(n):
                 status = check_particle(x, rho, u, h, i)
                 if status != STATUS_OK:

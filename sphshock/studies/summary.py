@@ -25,7 +25,6 @@ This module computes no physics: the errors come from `sphshock.errors`.
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import math
 import sys
@@ -36,8 +35,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import read_netcdf, write_csv, write_netcdf
-from .study import AXES, FLOAT_AXES, STRING_AXES
+from sphshock.analysis import plateau_errors
+from sphshock.io import read_netcdf, write_netcdf
+from .grid import AXES, FLOAT_AXES, STRING_AXES
 
 # Per-case variables: name -> (long_name, units).
 CASE_VARIABLES = {
@@ -179,20 +179,12 @@ def reference_cells_for(ds: xr.Dataset, cells: int) -> int:
     The reference's cost grows like N^2 c_max t_max; like
     `sphshock.exact.default_reference_cells`, N is scaled to keep that cost, and capped
     at `cells` (at least MIN_REFERENCE_CELLS)."""
-    from .errors import run_scene
+    from sphshock.analysis.plateau_errors import run_scene
     scene = run_scene(ds)
     c_max = max(1.0 / math.sqrt(m.Ca) for m in scene.materials.values())
     t_max = float(ds["time"].max()) if ds.sizes.get("time", 0) else scene.t_end
     n = math.sqrt(cells ** 2 * REFERENCE_C_T / (c_max * max(t_max, 1e-12)))
     return int(min(cells, max(MIN_REFERENCE_CELLS, n)))
-
-
-def _load_error_function():
-    try:
-        from . import errors
-    except ImportError:
-        return None
-    return getattr(errors, "error_table", None)
 
 
 # --- the study --------------------------------------------------------------------------
@@ -225,17 +217,14 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
     """Gather the runs of a case table; return the summary Dataset and the tidy table.
 
     `error_table` is the function computing a run's error table (default:
-    `sphshock.errors.error_table` when that module exists; without it, the summary
-    holds cost and stability only); it is called as ``error_table(ds, margin_h=...)``
+    `analysis.plateau_errors.error_table`); it is called as ``error_table(ds, margin_h=...)``
     (plus ``n_cells`` from `reference_cells_for` when `reference_cells` is given). A run whose table fails is
     kept, with the reason in `errors_status`. Cases are visited sorted by their axes, so
     that runs of the same physics (which share an exact solution, cached by
     `sphshock.exact`) follow each other.
     """
     log = log or (lambda line: print(line, file=sys.stderr))
-    compute = error_table if error_table is not None else _load_error_function()
-    if compute is None:
-        log("summary: sphshock.errors is not available; the summary has cost and stability only")
+    compute = error_table or plateau_errors.error_table
     options = {"margin_h": margin_h}
     case_rows, parts, table_attrs = [], [], {}
     table_keys = numeric = strings = None
@@ -245,28 +234,26 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
         ds = read_netcdf(row["run"])
         record.update(run_record(ds))
         record.update(benchmark_record(row.get("benchmark", "")))
-        record["errors_status"] = "not computed (sphshock.errors missing)"
-        if compute is not None:
-            try:
-                if reference_cells:
-                    options["n_cells"] = reference_cells_for(ds, int(reference_cells))
-                frame, tkeys, tnum, tstr, tattrs = table_frame(compute(ds, **options))
-            except Exception as err:                       # one bad run must not stop the summary
-                record["errors_status"] = f"{type(err).__name__}: {err}".replace("\n", " ")
-                log(f"summary: no error table for {row['run']}: {record['errors_status']}")
-                log(traceback.format_exc())
-            else:
-                if table_keys is None:
-                    table_keys, numeric, strings = tkeys, list(tnum), list(tstr)
-                elif tkeys != table_keys:
-                    raise ValueError(f"{row['run']}: error table keyed by {tkeys}, others by "
-                                     f"{table_keys}")
-                numeric += [c for c in tnum if c not in numeric]
-                strings += [c for c in tstr if c not in strings]
-                for name, a in tattrs.items():
-                    table_attrs.setdefault(name, a)
-                parts.append(frame.assign(**keys))
-                record["errors_status"] = "ok"
+        try:
+            if reference_cells:
+                options["n_cells"] = reference_cells_for(ds, int(reference_cells))
+            frame, tkeys, tnum, tstr, tattrs = table_frame(compute(ds, **options))
+        except Exception as err:                       # one bad run must not stop the summary
+            record["errors_status"] = f"{type(err).__name__}: {err}".replace("\n", " ")
+            log(f"summary: no error table for {row['run']}: {record['errors_status']}")
+            log(traceback.format_exc())
+        else:
+            if table_keys is None:
+                table_keys, numeric, strings = tkeys, list(tnum), list(tstr)
+            elif tkeys != table_keys:
+                raise ValueError(f"{row['run']}: error table keyed by {tkeys}, others by "
+                                 f"{table_keys}")
+            numeric += [c for c in tnum if c not in numeric]
+            strings += [c for c in tstr if c not in strings]
+            for name, a in tattrs.items():
+                table_attrs.setdefault(name, a)
+            parts.append(frame.assign(**keys))
+            record["errors_status"] = "ok"
         case_rows.append(record)
 
     case_frame = _typed_axes(pd.DataFrame(case_rows))
@@ -303,7 +290,7 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
         ds = xr.merge(merged, join="outer", compat="no_conflicts", combine_attrs="drop")
         tidy = tidy.merge(tables, on=list(AXES), how="left")
         tidy = tidy[index + [c for c in tidy.columns if c not in index]]
-    ds = finish(ds, table_attrs, margin_h, compute is not None, reference_cells)
+    ds = finish(ds, table_attrs, margin_h, reference_cells)
     return ds, tidy
 
 
@@ -342,8 +329,7 @@ def _clean_strings(ds: xr.Dataset, strings=None) -> xr.Dataset:
     return ds
 
 
-def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool,
-           reference_cells=None) -> xr.Dataset:
+def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=None) -> xr.Dataset:
     """Coordinates, then units and long_name on every variable and the dataset's attrs
     (set last: attrs do not survive the arithmetic and merging before)."""
     ds = ds.drop_vars("density_ratio", errors="ignore")
@@ -363,7 +349,7 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool
         var.attrs.setdefault("long_name", name.replace("_", " "))
         var.attrs.setdefault("units", "1")
     completed = ds["completed"].values.astype(float)
-    from .io import code_version
+    from sphshock.io import code_version
     ds.attrs = {
         "title": "sphshock parameter study: plateau errors, cost and stability per case",
         "Conventions": "CF-1.10",
@@ -376,7 +362,6 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool
                            "the table's row key within a time; see kind and label)",
         "margin_h": float(margin_h),
         "reference_cells": int(reference_cells or 0),
-        "errors_available": int(have_errors),
         "n_cases": int(np.isfinite(completed).sum()),
         "n_completed": int(np.nansum(completed == 1)),
         "n_unstable": int(np.nansum(completed == 0)),
@@ -387,7 +372,6 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, have_errors: bool
 def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
     """Summaries of disjoint sets of cases (e.g. one per layout) as one summary."""
     keep = {k: parts[0].attrs[k] for k in ("margin_h", "reference_cells") if k in parts[0].attrs}
-    have_errors = all(int(p.attrs.get("errors_available", 0)) for p in parts)
     attrs = {}
     for part in parts:
         for name, var in part.variables.items():
@@ -408,8 +392,7 @@ def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
                 parts[k][name] = var.broadcast_like(template)
     ds = xr.merge(parts, join="outer", compat="no_conflicts", combine_attrs="drop")
     ds = _clean_strings(ds)
-    return finish(ds, attrs, keep.get("margin_h", np.nan), have_errors,
-                  keep.get("reference_cells") or None)
+    return finish(ds, attrs, keep.get("margin_h", np.nan), keep.get("reference_cells") or None)
 
 
 # --- writing ----------------------------------------------------------------------------
@@ -422,54 +405,11 @@ def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
     return write_netcdf(ds, path)        # atomic, with the usual file mode
 
 
-# --- command line -----------------------------------------------------------------------
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Arguments of ``summarize`` (for `python -m sphshock.summary` and `sphshock summarize`)."""
-    parser.add_argument("inputs", type=Path, nargs="+",
-                        help="the workflow's case table (results/cases.tsv), or with --merge "
-                             "summary files (.nc) of disjoint sets of cases")
-    parser.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
-    parser.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
-    parser.add_argument("--layout", help="only the cases of this layout")
-    parser.add_argument("--margin-h", type=float, default=4.0,
-                        help="plateau margin in smoothing lengths (default 4)")
-    parser.add_argument("--reference-cells", type=int, default=None,
-                        help="cells of the Godunov reference where the chained exact solution "
-                             "does not reach (default: sphshock.exact's)")
-    parser.add_argument("--merge", action="store_true",
-                        help="merge summaries (and their CSVs beside them) instead of building")
-
-
-def run_from_args(args) -> int:
-    if args.merge:
-        parts = []
-        for path in args.inputs:
-            parts.append(read_netcdf(path))
-        ds = merge_summaries(parts)
-        tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in args.inputs
-                          if p.with_suffix(".csv").is_file()], ignore_index=True)
-    else:
-        if len(args.inputs) != 1:
-            raise SystemExit("give one case table (or --merge with summary files)")
-        cases = read_case_table(args.inputs[0], args.layout)
-        ds, tidy = build_summary(cases, margin_h=args.margin_h,
-                                 reference_cells=args.reference_cells)
-    write_summary(ds, args.out)
-    if args.csv:
-        write_csv(tidy, args.csv)
-    n, ok = ds.attrs["n_cases"], ds.attrs["n_completed"]
-    print(f"sphshock summary: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
-          + (f", {args.csv}" if args.csv else ""), file=sys.stderr)
-    return 0
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sphshock.summary",
-                                     description="gather a study's runs into one dataset")
-    add_arguments(parser)
-    return run_from_args(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+def merge_summary_files(paths) -> tuple[xr.Dataset, pd.DataFrame]:
+    """Summary files of disjoint sets of cases, and the tidy CSVs beside them, as one
+    summary and one tidy table."""
+    paths = [Path(p) for p in paths]
+    ds = merge_summaries([read_netcdf(path) for path in paths])
+    tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in paths
+                      if p.with_suffix(".csv").is_file()], ignore_index=True)
+    return ds, tidy

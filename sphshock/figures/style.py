@@ -9,7 +9,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from .io import atomic_output
+from sphshock.io import atomic_output
 
 
 def pyplot():

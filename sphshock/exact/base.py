@@ -1,0 +1,30 @@
+"""What the exact solutions share: their errors, tolerances and how a scene is taken."""
+
+from __future__ import annotations
+
+
+
+from sphshock.scene import Scene, load_scene
+
+DEFAULT_MIN_DENSITY_FRACTION = 1e-6
+# A wave whose relative density jump is below this is reported as "none" (zero strength).
+ZERO_STRENGTH = 1e-12
+EPS = 2.220446049250313e-16
+
+
+class CavitationError(ValueError):
+    """The Riemann problem has no physical solution: a material would be torn apart."""
+
+
+class ExactSolutionError(RuntimeError):
+    """The reference scheme or the wave chain met a state it cannot continue from."""
+
+
+
+def physics_key(scene: Scene) -> str:
+    """What the exact solution depends on: materials and layers (not numerics or name)."""
+    return repr((scene.model_dump(include={"materials", "layers"}), scene.n_per_length))
+
+
+def as_scene(scene: Scene | str) -> Scene:
+    return load_scene(scene) if isinstance(scene, str) else scene

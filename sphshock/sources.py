@@ -1,0 +1,110 @@
+"""Which package files each `sphshock` verb runs, and a digest of them.
+
+The workflow's rules carry the digest of their verb as a parameter, so that a result is
+made again when, and only when, the code that makes it changes: a kernel edit reruns the
+simulations, a figure edit only the figures. The files are found by reading imports
+(`ast`), not by a list kept by hand: the module-level imports of `sphshock.cli` and those
+inside the verb's handler ``cmd_<verb>``, then everything those import, transitively,
+with the ``__init__.py`` of every package on the way. The files are those of the
+package this module belongs to, i.e. the installed copy that the jobs run.
+
+Nothing here imports the rest of the package: the workflow reads it cheaply.
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import hashlib
+from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE = PACKAGE_DIR.name
+CLI_MODULE = f"{PACKAGE}.cli"
+
+
+def module_file(name: str) -> Path | None:
+    """The source file of a module of the package (``sphshock.sph.solver``), or None."""
+    parts = name.split(".")
+    if parts[0] != PACKAGE:
+        return None
+    base = PACKAGE_DIR.joinpath(*parts[1:])
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _package_of(name: str, path: Path) -> str:
+    return name if path.name == "__init__.py" else name.rpartition(".")[0]
+
+
+def imported_modules(name: str, nodes=None) -> set[str]:
+    """The package's modules imported by module `name`, anywhere in it (or only within
+    the given AST `nodes`); ``from a import b`` counts ``a.b`` where that is a module."""
+    path = module_file(name)
+    if nodes is None:
+        nodes = [ast.parse(path.read_text(), str(path))]
+    package = _package_of(name, path)
+    found = set()
+    for node in (n for top in nodes for n in ast.walk(top)):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = package.split(".")
+                anchor = anchor[:len(anchor) - node.level + 1]
+                base = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.add(base)
+            found.update(f"{base}.{alias.name}" for alias in node.names)
+    return {m for m in found if module_file(m) is not None}
+
+
+def closure(modules, leaves=()) -> set[str]:
+    """The modules and everything they import, with the packages that contain them; the
+    imports of `leaves` are not followed."""
+    todo, seen = list(modules), set()
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        parts = name.split(".")
+        todo.extend(".".join(parts[:k]) for k in range(1, len(parts)))   # parent packages
+        if name not in leaves:
+            todo.extend(imported_modules(name))
+    return seen
+
+
+def handler_nodes(verb: str) -> list:
+    """The module-level statements of the CLI but its handlers, and the handler of `verb`."""
+    tree = ast.parse(module_file(CLI_MODULE).read_text())
+    handler = "cmd_" + verb.replace("-", "_")
+    top = [node for node in tree.body
+           if not (isinstance(node, ast.FunctionDef) and node.name.startswith("cmd_"))]
+    mine = [node for node in tree.body
+            if isinstance(node, ast.FunctionDef) and node.name == handler]
+    if not mine:
+        raise ValueError(f"sphshock has no verb {verb!r} (no {handler} in {CLI_MODULE})")
+    top_imports = [n for n in top if isinstance(n, (ast.Import, ast.ImportFrom))]
+    return top_imports + mine
+
+
+@functools.cache
+def verb_files(verb: str) -> tuple[Path, ...]:
+    """The package files that `sphshock <verb>` runs, sorted."""
+    modules = {CLI_MODULE, f"{PACKAGE}.__main__"}
+    modules |= imported_modules(CLI_MODULE, handler_nodes(verb))
+    return tuple(sorted(module_file(m) for m in closure(modules, leaves=(CLI_MODULE,))))
+
+
+@functools.cache
+def code_digest(verb: str) -> str:
+    """A short fingerprint of the files of `verb` (their paths in the package and bytes)."""
+    digest = hashlib.sha256()
+    for path in verb_files(verb):
+        digest.update(str(path.relative_to(PACKAGE_DIR)).encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]

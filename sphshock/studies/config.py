@@ -1,0 +1,59 @@
+"""The workflow config: checked against its schema (``config.schema.yaml`` beside this
+module), with the schema's defaults filled in. The schema is the one place that holds
+the defaults; the workflow validates with it too."""
+
+from __future__ import annotations
+
+import copy
+import functools
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
+
+
+class StudyError(ValueError):
+    """A config that cannot be expanded into runnable cases, with the reasons."""
+
+
+@functools.cache
+def _validator_class():
+    schema = yaml.safe_load(SCHEMA_PATH.read_text())
+    base = jsonschema.validators.validator_for(schema)
+    check_properties = base.VALIDATORS["properties"]
+
+    def fill_defaults(validator, properties, instance, subschema):
+        # the recipe of jsonschema's FAQ: a missing property gets its schema default
+        if validator.is_type(instance, "object"):
+            for name, spec in properties.items():
+                if "default" in spec:
+                    instance.setdefault(name, copy.deepcopy(spec["default"]))
+        yield from check_properties(validator, properties, instance, subschema)
+
+    return jsonschema.validators.extend(base, {"properties": fill_defaults}), schema
+
+
+def validated(config: dict) -> dict:
+    """A copy of `config` with the schema's defaults filled in, or `StudyError` naming the
+    first key that breaks the schema (validating twice gives the same dict)."""
+    cls, schema = _validator_class()
+    config = copy.deepcopy(config)
+    error = jsonschema.exceptions.best_match(cls(schema).iter_errors(config))
+    if error is not None:
+        where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+        raise StudyError(f"{where}: {error.message}")
+    return config
+
+
+def load_config(path: str | Path) -> dict:
+    """A config file, validated (see `validated`)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as err:
+        raise StudyError(f"{path}: cannot read the config: {err}".replace("\n", " ")) from None
+    if not isinstance(data, dict):
+        raise StudyError(f"{path}: a config holds a mapping (t_end:, layouts:, grids:, ...)")
+    return validated(data)
