@@ -17,9 +17,9 @@ import json
 import time
 from pathlib import Path
 
-from sphshock.effects import EFFECTS, plan_effects
+from sphshock.sph.effects import EFFECTS, plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 RESULTS = Path(__file__).parent / "results"
 ROUNDS = 3

@@ -26,11 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-from sphshock import allpairs
-from sphshock.accuracy import power_law_fit
-from sphshock.effects import plan_effects
+from sphshock.sph import allpairs
+from sphshock.analysis.work_precision import power_law_fit
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 RESULTS = Path(__file__).parent / "results"
 SOLVER_N = (100, 200, 400, 800, 1600, 3200)

@@ -21,10 +21,10 @@ import time
 from pathlib import Path
 
 
-from sphshock import allpairs
-from sphshock.effects import plan_effects
+from sphshock.sph import allpairs
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 RESULTS = Path(__file__).parent / "results"
 
@@ -32,7 +32,7 @@ CHILD = """
 import json, sys, time
 t0 = time.perf_counter()
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 scene = load_scene("zisis2013", ["n_per_length=100", "t_end=0.01", "output_times=[]"])
 result = run(scene, progress=False)
 print(json.dumps({"compile_seconds": result.compile_seconds,

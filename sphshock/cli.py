@@ -105,6 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "exact solution does not reach (default: the exact solution's own)")
     p.add_argument("--merge", action="store_true",
                    help="merge summaries (and the CSVs beside them) instead of building one")
+    p = verb("compare", "compare two summaries in everything but costs and provenance; exit 1 "
+                        "when they differ")
+    p.add_argument("first", type=Path, help="a summary (.nc)")
+    p.add_argument("second", type=Path, help="another summary (.nc)")
     p = verb("figure", "draw one figure of a parameter study")
     p.add_argument("name", choices=FIGURES, help="which figure")
     p.add_argument("inputs", type=Path, nargs="+",
@@ -351,6 +355,18 @@ def cmd_summarize(args) -> int:
     print(f"sphshock summarize: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
           + (f", {args.csv}" if args.csv else ""), file=sys.stderr)
     return 0
+
+
+def cmd_compare(args) -> int:
+    from .io import read_netcdf
+    from .studies.summary import summary_differences
+
+    problems, compared = summary_differences(read_netcdf(args.first), read_netcdf(args.second))
+    for line in problems:
+        print(line)
+    print(f"sphshock compare: {len(compared)} variables and coordinates compared, "
+          f"{len(problems)} differences ({args.first} against {args.second})")
+    return 1 if problems else 0
 
 
 def cmd_figure(args) -> int:

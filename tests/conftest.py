@@ -4,9 +4,9 @@ import functools
 
 import pytest
 
-from sphshock.effects import plan_effects
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 
 @functools.lru_cache(maxsize=None)

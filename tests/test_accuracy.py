@@ -10,8 +10,11 @@ import pytest
 import xarray as xr
 import yaml
 
-from sphshock import accuracy as ac
-from sphshock import study as st
+from sphshock.studies import accuracy as ac
+from sphshock.studies import accuracy_summary
+from sphshock.analysis import work_precision
+from sphshock.studies.config import StudyError
+from sphshock.studies import grid as st
 from sphshock.cli import main as sphshock_main
 from sphshock.scene import load_scene
 
@@ -26,24 +29,24 @@ def test_convergence_order_fit_recovers_a_known_order(order):
     n = np.array([100, 200, 400, 800, 1600, 3200], float)
     rng = np.random.default_rng(1)
     error = 0.3 * n ** -order * np.exp(rng.normal(0, 0.01, n.size))
-    q, stderr, points = ac.convergence_order(n, error)
+    q, stderr, points = work_precision.convergence_order(n, error)
     assert q == pytest.approx(order, abs=0.02) and points == 6
     assert 0 < stderr < 0.02
     # a pre-asymptotic coarse point is left out by min_n; NaN and non-positive values are skipped
     spoiled = error.copy()
     spoiled[0] = 10.0
     spoiled[3] = np.nan
-    q, _, points = ac.convergence_order(n, spoiled, min_n=200)
+    q, _, points = work_precision.convergence_order(n, spoiled, min_n=200)
     assert q == pytest.approx(order, abs=0.03) and points == 4
 
 
 def test_power_law_fit_of_cost_and_degenerate_inputs():
     n = np.array([200, 400, 800, 1600], float)
-    k, stderr, points = ac.power_law_fit(n, 3e-6 * n ** 2)
+    k, stderr, points = work_precision.power_law_fit(n, 3e-6 * n ** 2)
     assert k == pytest.approx(2.0, abs=1e-12) and stderr == pytest.approx(0, abs=1e-9)
-    assert np.isnan(ac.power_law_fit([100.0], [1.0])[0])
-    assert np.isnan(ac.power_law_fit([100.0, 100.0], [1.0, 2.0])[0])
-    k, stderr, points = ac.power_law_fit([100.0, 200.0], [1.0, 4.0])
+    assert np.isnan(work_precision.power_law_fit([100.0], [1.0])[0])
+    assert np.isnan(work_precision.power_law_fit([100.0, 100.0], [1.0, 2.0])[0])
+    k, stderr, points = work_precision.power_law_fit([100.0, 200.0], [1.0, 4.0])
     assert k == pytest.approx(2.0) and np.isnan(stderr) and points == 2
 
 
@@ -52,7 +55,7 @@ def test_power_law_fit_of_cost_and_degenerate_inputs():
 def test_pareto_front_keeps_only_settings_nothing_beats():
     cost = [1.0, 2.0, 2.0, 3.0, 4.0, np.nan, 5.0, 4.0]
     error = [0.5, 0.3, 0.4, 0.35, 0.1, 0.01, 0.1, 0.2]
-    front = ac.pareto_front(cost, error)
+    front = work_precision.pareto_front(cost, error)
     # (2, 0.4) loses to (2, 0.3); (3, 0.35) to (2, 0.3); (5, 0.1) to (4, 0.1); (4, 0.2) to
     # (4, 0.1); a NaN cost is never on the front
     assert front.tolist() == [True, True, False, False, True, False, False, False]
@@ -65,7 +68,7 @@ def test_pareto_front_keeps_only_settings_nothing_beats():
 def test_pareto_front_matches_brute_force_on_random_points():
     rng = np.random.default_rng(7)
     cost, error = rng.random(60), rng.random(60)
-    front = ac.pareto_front(cost, error)
+    front = work_precision.pareto_front(cost, error)
     brute = [not any((cj <= ci and ej <= ei and (cj < ci or ej < ei))
                      for cj, ej in zip(cost, error)) for ci, ei in zip(cost, error)]
     assert front.tolist() == brute and front.sum() >= 1
@@ -74,10 +77,10 @@ def test_pareto_front_matches_brute_force_on_random_points():
 def test_cheapest_setting():
     cost = [0.1, 0.4, 1.6, 0.2, 0.8, np.nan]
     error = [0.02, 0.008, 0.004, 0.009, 0.003, 0.0001]
-    assert ac.cheapest_setting(cost, error, 0.01) == 3      # 0.2 s beats 0.4 s
-    assert ac.cheapest_setting(cost, error, 0.005) == 4
-    assert ac.cheapest_setting(cost, error, 0.001) is None  # only the NaN-cost point
-    assert ac.cheapest_setting(cost, error, 0.02) == 0      # "at most" the threshold
+    assert work_precision.cheapest_setting(cost, error, 0.01) == 3      # 0.2 s beats 0.4 s
+    assert work_precision.cheapest_setting(cost, error, 0.005) == 4
+    assert work_precision.cheapest_setting(cost, error, 0.001) is None  # only the NaN-cost point
+    assert work_precision.cheapest_setting(cost, error, 0.02) == 0      # "at most" the threshold
 
 
 # --- the analysis on synthetic curves -------------------------------------------------------------
@@ -111,7 +114,7 @@ def synthetic_curves() -> xr.Dataset:
 
 
 def test_analysis_fits_fronts_and_cheapest_table():
-    ds = ac.add_analysis(synthetic_curves(), thresholds=[0.0101, 0.0061, 0.001], fit_min_n=0)
+    ds = accuracy_summary.add_analysis(synthetic_curves(), thresholds=[0.0101, 0.0061, 0.001], fit_min_n=0)
     order = ds["convergence_order"].sel(measure="plateau_mean")
     assert order.sel(alpha_rho=0.0).values == pytest.approx([0.5, 0.5])
     assert order.sel(alpha_rho=0.4).values == pytest.approx([1.0, 1.0])
@@ -130,7 +133,7 @@ def test_analysis_fits_fronts_and_cheapest_table():
     front = a["pareto"].sel(measure="plateau_mean")
     assert front.sel(alpha_rho=0.0).values.tolist() == [1, 1, 1, 0]
     assert front.sel(alpha_rho=0.4).values.tolist() == [0, 1, 1, 1]
-    text = ac.text_report(ac.finish(ds, "rho", "plateau_mean", 4.0))
+    text = accuracy_summary.text_report(accuracy_summary.finish(ds, "rho", "plateau_mean", 4.0))
     line = next(row for row in text.splitlines() if row.startswith("A "))
     assert "n=100 a_rho=0: 0.01 s (0.009 s)" in line and "n=200 a_rho=0.4: 0.044 s" in line
     assert line.rstrip().endswith("not reached")
@@ -181,7 +184,7 @@ def test_effect_runs_switch_one_effect_off_each(accuracy_study):
     assert accuracy_study.effect_from_wildcards(
         {"variant": effects[0].variant, "n_per_length": str(effects[0].n_per_length),
          "off": effects[0].off}) == effects[0]
-    with pytest.raises(st.StudyError):
+    with pytest.raises(StudyError):
         accuracy_study.effect_from_wildcards({"variant": "nonesuch", "n_per_length": "400",
                                               "off": "none"})
 
@@ -191,7 +194,7 @@ def test_a_layout_with_two_material_pairs_is_refused():
     config["accuracy"]["grids"] = [{"name": "g", "layout": ["sandwich"], "Ca_ratio": [0.25, 4.0],
                                     "alpha_rho": [0.4], "n_per_length": [100]}]
     config["accuracy"].pop("effects")
-    with pytest.raises(st.StudyError, match="layout sandwich has 2 values of Ca_ratio"):
+    with pytest.raises(StudyError, match="layout sandwich has 2 values of Ca_ratio"):
         ac.AccuracyStudy(config, workdir=ROOT)
 
 
@@ -221,7 +224,7 @@ def tiny_effect_runs(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def tiny_effect_records(tiny_effect_runs):
-    return ac.effect_records(tiny_effect_runs, n_cells=400, log=lambda line: None)
+    return accuracy_summary.effect_records(tiny_effect_runs, n_cells=400, log=lambda line: None)
 
 
 def test_effect_table_from_tiny_runs(tiny_effect_runs, tiny_effect_records):
@@ -245,22 +248,22 @@ def test_effect_table_from_tiny_runs(tiny_effect_runs, tiny_effect_records):
     # the mass flux smooths the interfaces: without it the oscillation is larger
     assert by.loc["mass_flux", "error_change_oscillation"] > 0
     assert by.loc["none", "job_wall_seconds"] == 2.5
-    ds = ac.effects_dataset(records)
+    ds = accuracy_summary.effects_dataset(records)
     assert ds["off"].values.tolist() == ["none", "variable_h", "viscosity", "mass_flux"]
     assert int(ds["effect_completed"].sel(variant="paper_impact", effect_n_per_length=200,
                                           off="viscosity")) == 0
     # the errors agree with the error table of the run measured directly
     with xr.open_dataset(tiny_effect_runs["run"][0], engine="netcdf4") as run:
         run.load()
-    direct = ac.run_errors(run, n_cells=400)
+    direct = accuracy_summary.run_errors(run, n_cells=400)
     assert by.loc["none", "error_l1"] == pytest.approx(direct["l1"])
 
 
 def test_text_report_names_the_unstable_effect(tiny_effect_records):
-    eff = ac.effects_dataset(tiny_effect_records)
-    ds = ac.add_analysis(synthetic_curves(), thresholds=[0.01], fit_min_n=0)
-    ds = ac.finish(xr.merge([ds, eff]), "rho", "plateau_mean", 4.0)
-    text = ac.text_report(ds)
+    eff = accuracy_summary.effects_dataset(tiny_effect_records)
+    ds = accuracy_summary.add_analysis(synthetic_curves(), thresholds=[0.01], fit_min_n=0)
+    ds = accuracy_summary.finish(xr.merge([ds, eff]), "rho", "plateau_mean", 4.0)
+    text = accuracy_summary.text_report(ds)
     line = next(row for row in text.splitlines() if " viscosity " in row)
     assert "unstable at t =" in line and "particle order" in line
 
@@ -288,7 +291,7 @@ def test_keep_fastest_keeps_the_run_with_the_least_cpu_time(tmp_path):
                         attrs={"cpu_seconds": cpu, "wall_seconds": 2 * cpu, "completed": 1})
         ds.to_netcdf(tmp_path / f"{k}.nc", engine="netcdf4")
         runs.append(tmp_path / f"{k}.nc")
-    out = ac.keep_fastest(runs, tmp_path / "kept.nc")
+    out = accuracy_summary.keep_fastest(runs, tmp_path / "kept.nc")
     with xr.open_dataset(out, engine="netcdf4") as kept:
         kept.load()
     assert kept["x"].values.tolist() == [1.0, 2.0, 3.0]

@@ -7,9 +7,9 @@ import numpy as np
 import xarray as xr
 
 from sphshock.cli import main
-from sphshock.effects import plan_effects
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 AUTO = ["effects.variable_h=auto", "effects.viscosity=auto", "effects.mass_flux=auto"]
 

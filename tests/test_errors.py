@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphshock.errors import error_table, particle_layers, write_error_table
-from sphshock.exact import exact_solution, wave_pattern
+from sphshock.analysis.plateau_errors import error_table, particle_layers, write_error_table
+from sphshock.exact.solution import exact_solution
+from sphshock.exact.waves import wave_pattern
 from sphshock.scene import load_scene
 
 ETA = 1.2
@@ -254,7 +255,7 @@ def test_write_error_table_nc_and_csv(clean, tmp_path):
 
 def test_profile_figure_draws(clean, tmp_path):
     pytest.importorskip("matplotlib")
-    from sphshock.figures import profile_figure, sph_interpolation, wave_diagram
+    from sphshock.figures.profiles import profile_figure, sph_interpolation, wave_diagram
     ds, _ = clean
     path = profile_figure(ds, [0.1, 0.2], tmp_path / "profiles.png")
     assert path.exists() and path.stat().st_size > 10_000

@@ -15,8 +15,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from sphshock.exact import (CavitationError, MaterialState, exact_dataset, exact_solution,
-                            plateau_table, reference_profiles, riemann, wave_pattern)
+from sphshock.exact.base import CavitationError
+from sphshock.exact.riemann import MaterialState, riemann
+from sphshock.exact.solution import exact_dataset, exact_solution, plateau_table
+from sphshock.exact.godunov import reference_profiles
+from sphshock.exact.waves import wave_pattern
 from sphshock.scene import load_scene
 
 # ----------------------------------------------------------------------------------------

@@ -18,11 +18,14 @@ import pytest
 import xarray as xr
 
 from conftest import cached_run
-from sphshock import errors, io, stability
+from sphshock.analysis import plateau_errors as errors
+from sphshock.sph import output
+from sphshock import io
+from sphshock.studies import stability
 from sphshock.cli import main
-from sphshock.effects import plan_effects
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import run
+from sphshock.sph.solver import run
 
 N = "n_per_length=100"
 REFERENCE_CELLS = 2000
@@ -55,7 +58,7 @@ def assert_stable(result, momentum_tol=1e-13):
 def error_rows(result, times, headline=True):
     """The error table's plateau rows (headline ones with >= 5 particles measured) and its
     whole-profile rows, at the given output times."""
-    table = errors.error_table(io.run_dataset(result), times=times,
+    table = errors.error_table(output.run_dataset(result), times=times,
                                n_cells=REFERENCE_CELLS).to_dataframe()
     plateaus = table[(table.kind == "plateau") & (table.n_particles >= 5)]
     if headline:
@@ -326,7 +329,7 @@ def test_stability_map_reads_the_limit_off_real_runs(tmp_path, monkeypatch):
     ratio 1), summarised as the workflow does: with viscosity only every contrast of 10 stops;
     alpha_rho = 0.8 carries 1:10 and 100:1. The map, the tables and the answer are written."""
     monkeypatch.chdir(tmp_path)
-    from sphshock.summary import build_summary, read_case_table
+    from sphshock.studies.summary import build_summary, read_case_table
     config = {"t_end": 0.35, "output_times": [0.1, 0.2, 0.35], "time_step": {"cfl": 0.1},
               "layouts": {"bilayer": {"scene": "bilayer"}},
               "grids": [{"name": "unused", "layout": ["bilayer"], "Ca_ratio": [1.0],
@@ -338,7 +341,7 @@ def test_stability_map_reads_the_limit_off_real_runs(tmp_path, monkeypatch):
     assert len(study.cases) == 8
     for case in study.cases:
         scene = study.scene(case)
-        io.write_netcdf(io.run_dataset(run(scene, progress=False)), case.run_path)
+        io.write_netcdf(output.run_dataset(run(scene, progress=False)), case.run_path)
     study.write_case_table("cases.tsv")
     chained = lambda ds, margin_h: errors.error_table(ds, times=[0.1, 0.2], margin_h=margin_h)
     summary, _ = build_summary(read_case_table("cases.tsv"), error_table=chained,
@@ -354,10 +357,11 @@ def test_stability_map_reads_the_limit_off_real_runs(tmp_path, monkeypatch):
     assert lim.loc[(0.8, "heavier"), "stable_up_to"] == 100.0
     assert lim.loc[(0.8, "lighter"), "stable_up_to"] == 10.0
     summary_path = tmp_path / "summary.nc"
-    from sphshock.summary import write_summary
+    from sphshock.studies.summary import write_summary
     write_summary(summary, summary_path)
-    assert stability.main(["map", str(summary_path), "--cases", "c.csv", "--limits", "l.csv",
-                           "--text", "l.txt", "--figure", "map.png"]) == 0
+    assert main(["stability-map", str(summary_path), "--measure", "p_mean_rel_error",
+                 "--threshold", "0.1", "--cases", "c.csv", "--limits", "l.csv",
+                 "--text", "l.txt", "--figure", "map.png"]) == 0
     text = (tmp_path / "l.txt").read_text()
     assert "alpha_rho = 0: light layer 1:1 (1:10 fails); heavy layer 1:1 (10:1 fails)" in text
     assert "alpha_rho = 0.8:" in text and (tmp_path / "map.png").stat().st_size > 10000

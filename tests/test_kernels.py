@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sphshock import allpairs, kernels
-from sphshock.effects import EFFECTS, EffectsPlan
+from sphshock.sph import allpairs
+from sphshock.sph import kernels
+from sphshock.sph.effects import EFFECTS, EffectsPlan
 from sphshock.scene import Numerics
-from sphshock.solver import evaluate_rates
+from sphshock.sph.solver import evaluate_rates
 
 
 def test_gaussian_integrates_to_one_and_peaks_at_one_over_h_sqrt_pi():

@@ -39,6 +39,8 @@ import yaml
 
 from test_workflow import workflow_copy
 
+from sphshock.studies.summary import summary_differences
+
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "scripts" / "slurm" / "start_cluster.sh"
 STOP = ROOT / "scripts" / "slurm" / "stop_cluster.sh"
@@ -75,8 +77,6 @@ SLURM_OPTIONS = ["--workflow-profile", "profiles/slurm", "--slurm-status-command
 GROUPING = ["--groups", "simulate=sims", "--group-components", "sims=2", "--cores", "1"]
 GROUPED_TARGET = "results/summary/layout~sandwich.nc"
 RUN_TIMEOUT = 420
-# Variables that measure cost, not results: they differ between any two runs.
-COST = re.compile(r"seconds|rss|per_second|_mb$")
 
 
 def sweep_workflow(where: Path) -> Path:
@@ -177,21 +177,8 @@ def summary(workdir: Path, target: str = TARGET) -> xr.Dataset:
 
 def assert_same_results(slurm: xr.Dataset, local: xr.Dataset):
     """Every variable but the costs is the same (numbers bit for bit, NaN where NaN)."""
-    assert set(slurm.data_vars) == set(local.data_vars)
-    assert dict(slurm.sizes) == dict(local.sizes)
-    for name in slurm.coords:
-        np.testing.assert_array_equal(slurm[name].values, local[name].values, err_msg=name)
-    compared = []
-    for name in sorted(slurm.data_vars):
-        if COST.search(name):
-            continue
-        a, b = slurm[name].values, local[name].values
-        if a.dtype.kind in "fc":
-            diff = np.nanmax(np.abs(a - b), initial=0.0) if a.size else 0.0
-            np.testing.assert_array_equal(a, b, err_msg=f"{name}: max |difference| {diff}")
-        else:
-            np.testing.assert_array_equal(a, b, err_msg=name)
-        compared.append(name)
+    problems, compared = summary_differences(slurm, local)
+    assert not problems, problems
     return compared
 
 

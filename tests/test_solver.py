@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from sphshock.effects import plan_effects
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import make_particles, run
+from sphshock.sph.solver import make_particles, run
 
 from conftest import cached_run
 
@@ -144,7 +144,7 @@ def first_plateau_means(result, t=0.1, margin_h=4.0):
     in the exact solution: the plateau runs from the reflected to the transmitted
     shock, less margin_h smoothing lengths at each end (SPEC.md, "Plateau error").
     """
-    from sphshock.exact import exact_solution
+    from sphshock.exact.solution import exact_solution
     solution = exact_solution(result.scene, t)
     shocked = [pl for pl in solution.plateaus if pl.kind == "plateau" and pl.disturbed
                and pl.material in ("gamma", "alpha") and pl.x_left < 0.6]

@@ -11,8 +11,9 @@ import pytest
 import xarray as xr
 import yaml
 
-from sphshock import study as st
-from sphshock import summary as sm
+from sphshock.studies import grid as st
+from sphshock.studies.config import StudyError
+from sphshock.studies import summary as sm
 from sphshock.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -62,9 +63,9 @@ def test_paths_name_their_parameters_and_read_back(study):
             a: st.format_value(getattr(case, a)) for a in st.AXES}) == case
     wild = {"layout": "sandwich", "n_per_length": "200", "Ca_ratio": "0.25",
             "impedance_ratio": "1.0", "mass_flux_form": "paper", "alpha_rho": "0.40"}
-    with pytest.raises(st.StudyError, match="alpha_rho~0.40: write the value as 0.4"):
+    with pytest.raises(StudyError, match="alpha_rho~0.40: write the value as 0.4"):
         study.case_from_wildcards(wild)
-    with pytest.raises(st.StudyError, match="mass_flux_form~riemann: unknown form"):
+    with pytest.raises(StudyError, match="mass_flux_form~riemann: unknown form"):
         study.case_from_wildcards(wild | {"alpha_rho": "0.4", "mass_flux_form": "riemann"})
 
 
@@ -131,7 +132,7 @@ def test_density_ratio_list_becomes_impedance_ratios():
 def test_bad_study_is_refused_naming_the_key(change, words):
     config = copy.deepcopy(CONFIG)
     change(config)
-    with pytest.raises(st.StudyError) as err:
+    with pytest.raises(StudyError) as err:
         st.Study(config, workdir=ROOT)
     for word in words:
         assert word in str(err.value)

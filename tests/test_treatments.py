@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from conftest import cached_run
-from sphshock.effects import plan_effects
+from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
-from sphshock.solver import evaluate_rates, make_particles
+from sphshock.sph.solver import evaluate_rates, make_particles
 from test_solver import contact_spread, first_plateau_means
 
 FORMS = ["paper", "volume", "delta"]
@@ -111,11 +111,12 @@ def test_treatments_study_reduces_a_summary_per_case(tmp_path):
     """The comparison of `snakemake treatments` on two tiny real runs: one row per case,
     finite measures, the volume form's plateau below the paper's, the headline rows."""
     import pandas as pd
-    from sphshock import study as st
-    from sphshock import summary as sm
-    from sphshock import treatments as tr
-    from sphshock.io import run_dataset, write_netcdf
-    from sphshock.solver import run
+    from sphshock.studies import config as st
+    from sphshock.studies import summary as sm
+    from sphshock.studies import treatments as tr
+    from sphshock.sph.output import run_dataset
+    from sphshock.io import write_netcdf
+    from sphshock.sph.solver import run
 
     config = {"layouts": {"sandwich": {"scene": "zisis2013"}}, "t_end": 0.2,
               "output_times": [0.1, 0.2], "time_step": {"cfl": 0.1},

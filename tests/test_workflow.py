@@ -5,12 +5,13 @@
   and finite errors, an unstable run is recorded without stopping the sweep, the
   figures and the report are made;
 - one case is rebuilt by its path; a change of one config value reruns only the
-  cases it touches;
+  cases it touches; an unchanged rerun does nothing; a comment added to a kernel module
+  reruns the simulations, one added to a figure module only the figures, an edit of a
+  scene file that no case uses nothing;
 - an invalid config is refused naming the key;
 - a killed simulation leaves no netCDF a rerun would trust.
 """
 
-import importlib.util
 import os
 import shutil
 import signal
@@ -30,8 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
                                               os.environ.get("PATH", "")])}
-HAVE_ERRORS = importlib.util.find_spec("sphshock.errors") is not None
-HAVE_FIGURES = importlib.util.find_spec("sphshock.figures") is not None
+PACKAGE = ROOT / "sphshock"
 # (--configfile takes several files: targets go before it, further files after it)
 TEST_CONFIG = ["--configfile", "config/test.yaml"]
 
@@ -45,9 +45,23 @@ def workflow_copy(where: Path) -> Path:
     return where
 
 
-def snakemake(workdir: Path, *args, check: bool = True, timeout: float = 300):
-    proc = subprocess.run(SNAKEMAKE + list(args), cwd=workdir, env=ENV, capture_output=True,
-                          text=True, timeout=timeout)
+def package_copy(where: Path) -> Path:
+    """A copy of the package (with its Numba cache, file times kept) to import instead of
+    the installed one: put the returned directory first on PYTHONPATH (`env_with`)."""
+    shutil.copytree(PACKAGE, where / "sphshock")
+    return where
+
+
+def env_with(python_path: Path | None) -> dict:
+    if python_path is None:
+        return ENV
+    return {**ENV, "PYTHONPATH": os.pathsep.join([str(python_path),
+                                                  os.environ.get("PYTHONPATH", "")])}
+
+
+def snakemake(workdir: Path, *args, check: bool = True, timeout: float = 300, env=None):
+    proc = subprocess.run(SNAKEMAKE + list(args), cwd=workdir, env=env or ENV,
+                          capture_output=True, text=True, timeout=timeout)
     output = proc.stdout + proc.stderr
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"
@@ -84,20 +98,18 @@ def merged_config(*files) -> dict:
 
 
 def expected_jobs(config: dict) -> dict:
-    """Jobs of a fresh `snakemake` from the config's axes (and which optional modules exist)."""
+    """Jobs of a fresh `snakemake` from the config's axes."""
     cases = expected_cases(config)
     runs = set(cases)
     layouts = len({c[0] for c in cases})
     jobs = {"warm_numba_cache": 1, "case_table": 1, "summarize": 1, "all": 1,
             "case_table_layout": layouts, "summarize_layout": layouts,
-            "figure_stability_map": 1, "figure_momentum_drift": 1, "figure_cost_vs_resolution": 1}
-    if HAVE_ERRORS:
-        jobs["warm_exact_cache"] = 1
-        n = (config.get("figures") or {}).get("n_per_length", config["grids"][0]["n_per_length"][0])
-        jobs["figure_errors_vs_alpha_rho"] = len({c[0] for c in cases if c[1] == n})
-        jobs["figure_errors_vs_resolution"] = 1
+            "figure_stability_map": 1, "figure_momentum_drift": 1, "figure_cost_vs_resolution": 1,
+            "warm_exact_cache": 1, "figure_errors_vs_resolution": 1}
+    n = (config.get("figures") or {}).get("n_per_length", config["grids"][0]["n_per_length"][0])
+    jobs["figure_errors_vs_alpha_rho"] = len({c[0] for c in cases if c[1] == n})
     spec = config.get("paper_profiles")
-    if spec and HAVE_FIGURES:
+    if spec:
         jobs["figure_paper_profiles"] = len(spec["alpha_rho"])
         runs |= {(spec["layout"], spec["n_per_length"], float(spec["Ca_ratio"]),
                   float(spec["impedance_ratio"]), float(a)) for a in spec["alpha_rho"]}
@@ -151,9 +163,12 @@ def test_invalid_config_is_refused_naming_the_key(tmp_path, grid, words):
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
-    work = workflow_copy(tmp_path_factory.mktemp("sweep") / "wf")
+    """The tiny sweep, run with a copy of the package (so that tests may edit its files)."""
+    base = tmp_path_factory.mktemp("sweep")
+    work = workflow_copy(base / "wf")
+    package_copy(base / "src")
     start = time.perf_counter()
-    _, output = snakemake(work, "-j2", *TEST_CONFIG, timeout=600)
+    _, output = snakemake(work, "-j2", *TEST_CONFIG, timeout=600, env=env_with(base / "src"))
     print(f"tiny sweep: {time.perf_counter() - start:.1f} s")
     return work, output
 
@@ -185,8 +200,6 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
     assert bad["failure_criterion"].item() and float(bad["failure_time"]) < 0.1
     assert (ds["completed"].sel(layout="sandwich", n_per_length=200) == 1).any()
     assert np.nanmax(ds["max_momentum_change"].values) < 1e-12
-    if not HAVE_ERRORS:
-        pytest.skip("sphshock.errors is not available: no error table to check")
     assert {"time", "plateau"} <= set(ds.dims)
     assert sorted(ds["time"].values.tolist()) == [0.0, *config["output_times"]]
     completed = ds["completed"] == 1
@@ -212,7 +225,8 @@ def test_csv_and_figures_and_report(sweep):
         merged_config(ROOT / "config" / "test.yaml")).items() if k.startswith("figure_"))
     for png in pngs:
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
-    _, output = snakemake(work, "--report", "report.html", *TEST_CONFIG)
+    _, output = snakemake(work, "--report", "report.html", *TEST_CONFIG,
+                          env=env_with(work.parent / "src"))
     html = (work / "report.html").read_text()
     assert "momentum_drift.png" in html and "stability_map.png" in html
 
@@ -222,7 +236,7 @@ def test_one_case_is_rebuilt_by_its_path(sweep):
     target = ("results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
               "mass_flux_form~paper/alpha_rho~0.4.nc")
     (work / target).unlink()
-    _, output = snakemake(work, target, "-j1", *TEST_CONFIG)
+    _, output = snakemake(work, target, "-j1", *TEST_CONFIG, env=env_with(work.parent / "src"))
     assert job_counts(output) == {"simulate": 1, "total": 1}
     with xr.open_dataset(work / target, engine="netcdf4") as ds:
         assert ds.attrs["status"] == "completed" and ds.sizes["time"] == 3
@@ -235,17 +249,66 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
     grids = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["grids"]
     grids[0]["alpha_rho"] = grids[0]["alpha_rho"] + [0.2]
     (work / "more.yaml").write_text(yaml.safe_dump({"grids": grids}))
-    _, output = snakemake(work, "-n", *TEST_CONFIG, "more.yaml")
+    _, output = snakemake(work, "-n", *TEST_CONFIG, "more.yaml", env=env_with(work.parent / "src"))
     new = len(grids[0]["layout"]) * len(grids[0]["Ca_ratio"]) * len(grids[0]["n_per_length"])
     assert job_counts(output)["simulate"] == new
     # a changed layout: only its cases run (Snakemake sees the changed scene overrides)
     (work / "stack.yaml").write_text(yaml.safe_dump(
         {"layouts": {"stack": {"stack": {"layers": 3}}}}))
-    _, output = snakemake(work, "-n", *TEST_CONFIG, "stack.yaml")
+    _, output = snakemake(work, "-n", *TEST_CONFIG, "stack.yaml", env=env_with(work.parent / "src"))
     stack_cases = [c for c in expected_cases(config) if c[0] == "stack"]
     counts = job_counts(output)
     assert counts["simulate"] == len(stack_cases)
     assert counts["summarize_layout"] == counts["case_table_layout"] == 1
+
+
+# --- reruns follow the code ---------------------------------------------------------------------
+
+def _dry_run_after_edit(sweep, relative: str, text: str = "\n# a comment\n",
+                        replace: tuple[str, str] | None = None) -> dict:
+    """Jobs `snakemake -n` plans after appending `text` to a file of the sweep's package
+    copy, or replacing one string in it (the file is restored afterwards)."""
+    work, _ = sweep
+    path = work.parent / "src" / "sphshock" / relative
+    original = path.read_bytes()
+    try:
+        edited = original.decode()
+        edited = edited.replace(*replace) if replace else edited + text
+        assert edited != original.decode()
+        path.write_text(edited)
+        _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
+    finally:
+        path.write_bytes(original)
+    return job_counts(output)
+
+
+def test_an_unchanged_rerun_does_nothing(sweep):
+    work, _ = sweep
+    _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
+    assert job_counts(output) == {}, output[-3000:]
+
+
+def test_a_comment_in_a_kernel_module_reruns_the_simulations(sweep):
+    counts = _dry_run_after_edit(sweep, "sph/kernels.py", "\n# a comment\n")
+    config = merged_config(ROOT / "config" / "test.yaml")
+    assert counts["simulate"] == expected_jobs(config)["simulate"]
+    assert counts["warm_numba_cache"] == 1
+
+
+def test_a_comment_in_a_figure_module_reruns_only_the_figures(sweep):
+    counts = _dry_run_after_edit(sweep, "figures/summary.py", "\n# a comment\n")
+    figures = {k: v for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
+               if k.startswith("figure_")}
+    assert {k: v for k, v in counts.items() if k not in ("all", "total")} == figures
+
+
+def test_an_edit_of_a_scene_file_no_case_uses_reruns_nothing(sweep):
+    assert _dry_run_after_edit(sweep, "scenes/gap.yaml", "\n# a comment\n") == {}
+    # a used scene: a comment changes nothing either, a value reruns its cases
+    assert _dry_run_after_edit(sweep, "scenes/zisis2013.yaml", "\n# a comment\n") == {}
+    counts = _dry_run_after_edit(sweep, "scenes/zisis2013.yaml",
+                                 replace=("alpha_u: 1.0", "alpha_u: 1.1"))
+    assert counts["simulate"] == len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
 
 
 def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
@@ -253,7 +316,8 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
     # a case outside the grid, large enough to be killed mid-way
     target = ("results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
               "mass_flux_form~paper/alpha_rho~0.4.nc")
-    proc = subprocess.Popen(SNAKEMAKE + [target, "-j1", *TEST_CONFIG], cwd=work, env=ENV,
+    proc = subprocess.Popen(SNAKEMAKE + [target, "-j1", *TEST_CONFIG], cwd=work,
+                            env=env_with(work.parent / "src"),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         pid = _wait_for_run(proc, target)
@@ -269,7 +333,7 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
     assert not [p for p in (work / target).parent.glob("*.nc")
                 if "n_per_length~6000" in str(p)]
     # a rerun schedules the case again (no partial file mistaken for a result)
-    _, output = snakemake(work, target, "-n", *TEST_CONFIG)
+    _, output = snakemake(work, target, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
     assert job_counts(output) == {"simulate": 1, "total": 1}
     assert "Missing output files" in output
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .grid import AXES
+from sphshock.studies.grid import AXES
 
 from sphshock.studies.stability import CATEGORIES, COLORS, MAIN_AXES, answer_lines
 

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import datetime
 import math
+import re
 import sys
 import traceback
 from pathlib import Path
@@ -413,3 +414,37 @@ def merge_summary_files(paths) -> tuple[xr.Dataset, pd.DataFrame]:
     tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in paths
                       if p.with_suffix(".csv").is_file()], ignore_index=True)
     return ds, tidy
+
+
+# Variables that measure cost, not results: they differ between any two runs.
+COST_PATTERN = re.compile(r"seconds|rss|per_second|_mb$")
+
+
+def summary_differences(a: xr.Dataset, b: xr.Dataset) -> tuple[list[str], list[str]]:
+    """How two summaries differ in everything but costs and provenance (attributes):
+    dimensions, variables, coordinates and every non-cost variable, numbers bit for bit
+    (NaN where NaN). Returns (differences, the variables compared)."""
+    problems = []
+    if set(a.data_vars) != set(b.data_vars):
+        problems.append(f"variables: only in the first {sorted(set(a.data_vars) - set(b.data_vars))}"
+                        f", only in the second {sorted(set(b.data_vars) - set(a.data_vars))}")
+    if dict(a.sizes) != dict(b.sizes):
+        problems.append(f"dimensions: {dict(a.sizes)} against {dict(b.sizes)}")
+        return problems, []
+    compared = []
+    for name in sorted(set(a.variables) & set(b.variables)):
+        if name in a.data_vars and COST_PATTERN.search(name):
+            continue
+        x, y = a[name].values, b[name].values
+        if x.shape != y.shape or x.dtype.kind != y.dtype.kind:
+            problems.append(f"{name}: shape {x.shape} {x.dtype} against {y.shape} {y.dtype}")
+        elif x.dtype.kind in "fc":
+            same = (x == y) | (np.isnan(x) & np.isnan(y))
+            if not same.all():
+                diff = np.nanmax(np.abs(x - y)[~same], initial=0.0)
+                problems.append(f"{name}: {int((~same).sum())} values differ "
+                                f"(largest |difference| {diff:.3g})")
+        elif not np.array_equal(x, y):
+            problems.append(f"{name}: values differ")
+        compared.append(name)
+    return problems, compared

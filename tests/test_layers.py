@@ -1,0 +1,98 @@
+"""The package's layers: every import inside `sphshock` runs downwards (read with `ast`).
+
+From the bottom: the base modules (scene, eos, io, sources, the package itself), then
+exact, sph, analysis, studies, figures, and the command (cli, __main__) on top. A module
+may import its own layer and those below, never one above. The rerun digests of the
+workflow (`sphshock.sources`) follow the same imports, so the test also checks that a
+simulation's code holds no analysis, study or figure module.
+"""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+from sphshock import sources
+
+PACKAGE = Path(sources.__file__).resolve().parent
+LAYERS = {
+    "sphshock": 0, "sphshock.scene": 0, "sphshock.eos": 0, "sphshock.io": 0,
+    "sphshock.sources": 0,
+    "sphshock.exact": 1,
+    "sphshock.sph": 2,
+    "sphshock.analysis": 3,
+    "sphshock.studies": 4,
+    "sphshock.figures": 5,
+    "sphshock.cli": 6, "sphshock.__main__": 6,
+}
+
+
+def module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def layer(name: str) -> int:
+    """The layer of a module: that of its longest listed prefix (a subpackage's modules
+    share its layer)."""
+    while name not in LAYERS:
+        if "." not in name:
+            raise KeyError(name)
+        name = name.rpartition(".")[0]
+    return LAYERS[name]
+
+
+def package_imports(path: Path) -> list[tuple[int, str]]:
+    """(line, module) of every import of a package module in a file, anywhere in it."""
+    name = module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = package.split(".")[:len(package.split(".")) - node.level + 1]
+                base = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.append((node.lineno, base))
+            # `from sphshock.figures import summary` imports the module figures.summary
+            found += [(node.lineno, f"{base}.{a.name}") for a in node.names
+                      if sources.module_file(f"{base}.{a.name}") is not None]
+    return [(line, m) for line, m in found if m == "sphshock" or m.startswith("sphshock.")]
+
+
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+def test_every_module_has_a_layer():
+    assert MODULES
+    for path in MODULES:
+        layer(module_name(path))
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_imports_run_downwards(path):
+    me = module_name(path)
+    upward = [f"line {line}: {me} (layer {layer(me)}) imports {target} (layer {layer(target)})"
+              for line, target in package_imports(path) if layer(target) > layer(me)]
+    assert not upward, "; ".join(upward)
+
+
+def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
+    """The test above fails on an import against the layering (here: sph importing
+    figures, as a module-level and as a function-level import)."""
+    fake = PACKAGE / "sph" / "solver.py"
+    text = fake.read_text()
+    for line in ("from sphshock.figures.style import pyplot\n",
+                 "def f():\n    from ..figures import style\n"):
+        monkeypatch.setattr(Path, "read_text", lambda self, *a, _t=text + line, **k: _t)
+        targets = [t for _, t in package_imports(fake)]
+        assert any(layer(t) > layer("sphshock.sph.solver") for t in targets), line
+
+
+def test_a_run_does_not_load_analysis_studies_or_figures():
+    files = {str(p.relative_to(PACKAGE)) for p in sources.verb_files("run")}
+    assert "sph/kernels.py" in files and "sph/solver.py" in files
+    assert not [f for f in files if f.startswith(("analysis/", "studies/", "figures/"))], files
