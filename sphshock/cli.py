@@ -86,10 +86,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
     p.add_argument("config", type=Path, help="a workflow config, e.g. config/config.yaml")
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
-    p = verb("warm", "compile the Numba kernels once, before parallel jobs start")
-    p.add_argument("what", choices=["kernels", "exact"],
-                   help="kernels: the SPH kernels of the usual effect combinations; exact: the "
-                        "kernels of the exact solutions")
+    p = verb("warm-kernels", "compile the SPH kernels of the usual effect combinations once, "
+                             "before parallel jobs start")
+    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
+    p = verb("warm-exact", "compile the Numba kernels of the exact solutions once, before "
+                           "parallel summaries start")
     p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
     p = verb("summarize", "gather a study's runs, benchmarks and error tables into one dataset")
     p.add_argument("inputs", type=Path, nargs="+",
@@ -327,12 +328,17 @@ def cmd_cases(args) -> int:
     return 0
 
 
-def cmd_warm(args) -> int:
-    if args.what == "kernels":
-        from .sph.warmup import warm_usual_kernels as warm
-    else:
-        from .exact.solution import warm_exact_kernels as warm
-    print(json.dumps(warm(args.out), indent=1))
+def cmd_warm_kernels(args) -> int:
+    from .sph.warmup import warm_usual_kernels
+
+    print(json.dumps(warm_usual_kernels(args.out), indent=1))
+    return 0
+
+
+def cmd_warm_exact(args) -> int:
+    from .exact.solution import warm_exact_kernels
+
+    print(json.dumps(warm_exact_kernels(args.out), indent=1))
     return 0
 
 

@@ -231,6 +231,85 @@ def test_csv_and_figures_and_report(sweep):
     assert "momentum_drift.png" in html and "stability_map.png" in html
 
 
+# --- reruns follow the code ---------------------------------------------------------------------
+
+def job_reasons(output: str) -> dict:
+    """{rule: the set of reasons Snakemake gives for its jobs} from a dry run's output."""
+    reasons, rule = {}, None
+    for line in output.splitlines():
+        line = line.strip()
+        if line.startswith(("rule ", "localrule ")) and line.endswith(":"):
+            rule = line.split()[1].rstrip(":")
+        elif line.startswith("reason:") and rule:
+            reasons.setdefault(rule, set()).update(
+                r.split(":")[0].strip() for r in line[len("reason:"):].split(";"))
+    return reasons
+
+
+def _dry_run_after_edit(sweep, relative: str, text: str = "\n# a comment\n",
+                        replace: tuple[str, str] | None = None, reasons: bool = False):
+    """Jobs `snakemake -n` plans after appending `text` to a file of the sweep's package
+    copy, or replacing one string in it (the file is restored afterwards)."""
+    work, _ = sweep
+    path = work.parent / "src" / "sphshock" / relative
+    original = path.read_bytes()
+    try:
+        edited = original.decode()
+        edited = edited.replace(*replace) if replace else edited + text
+        assert edited != original.decode()
+        path.write_text(edited)
+        _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
+    finally:
+        path.write_bytes(original)
+    return (job_counts(output), job_reasons(output)) if reasons else job_counts(output)
+
+
+def test_an_unchanged_rerun_does_nothing(sweep):
+    work, _ = sweep
+    _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
+    assert job_counts(output) == {}, output[-3000:]
+
+
+def test_a_comment_in_a_kernel_module_reruns_the_simulations(sweep):
+    counts = _dry_run_after_edit(sweep, "sph/kernels.py")
+    config = merged_config(ROOT / "config" / "test.yaml")
+    assert counts["simulate"] == expected_jobs(config)["simulate"]
+    assert counts["warm_numba_cache"] == 1
+
+
+def test_a_comment_in_the_run_output_module_reruns_the_simulations_only_by_their_digest(sweep):
+    """sph/output.py is run by `sphshock run` but not by the warm-up: the runs rerun because
+    their own code digest changed (a kernel edit would also re-make the warm-up flag)."""
+    counts, reasons = _dry_run_after_edit(sweep, "sph/output.py", reasons=True)
+    config = merged_config(ROOT / "config" / "test.yaml")
+    assert counts["simulate"] == expected_jobs(config)["simulate"]
+    assert "warm_numba_cache" not in counts
+    assert reasons["simulate"] == {"Params have changed since last execution"}, reasons
+
+
+def test_a_comment_in_a_module_of_the_exact_solutions_reruns_the_summaries_not_the_runs(sweep):
+    counts = _dry_run_after_edit(sweep, "exact/godunov.py")
+    assert "simulate" not in counts and "warm_numba_cache" not in counts, counts
+    layouts = len({c[0] for c in expected_cases(merged_config(ROOT / "config" / "test.yaml"))})
+    assert counts["summarize_layout"] == layouts and counts["warm_exact_cache"] == 1
+
+
+def test_a_comment_in_a_figure_module_reruns_only_the_figures(sweep):
+    counts = _dry_run_after_edit(sweep, "figures/summary.py")
+    figures = {k: v for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
+               if k.startswith("figure_")}
+    assert {k: v for k, v in counts.items() if k not in ("all", "total")} == figures
+
+
+def test_an_edit_of_a_scene_file_no_case_uses_reruns_nothing(sweep):
+    assert _dry_run_after_edit(sweep, "scenes/gap.yaml") == {}
+    # a used scene: a comment changes nothing either, a value reruns its cases
+    assert _dry_run_after_edit(sweep, "scenes/zisis2013.yaml") == {}
+    counts = _dry_run_after_edit(sweep, "scenes/zisis2013.yaml",
+                                 replace=("alpha_u: 1.0", "alpha_u: 1.1"))
+    assert counts["simulate"] == len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
+
+
 def test_one_case_is_rebuilt_by_its_path(sweep):
     work, _ = sweep
     target = ("results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
@@ -260,55 +339,6 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
     counts = job_counts(output)
     assert counts["simulate"] == len(stack_cases)
     assert counts["summarize_layout"] == counts["case_table_layout"] == 1
-
-
-# --- reruns follow the code ---------------------------------------------------------------------
-
-def _dry_run_after_edit(sweep, relative: str, text: str = "\n# a comment\n",
-                        replace: tuple[str, str] | None = None) -> dict:
-    """Jobs `snakemake -n` plans after appending `text` to a file of the sweep's package
-    copy, or replacing one string in it (the file is restored afterwards)."""
-    work, _ = sweep
-    path = work.parent / "src" / "sphshock" / relative
-    original = path.read_bytes()
-    try:
-        edited = original.decode()
-        edited = edited.replace(*replace) if replace else edited + text
-        assert edited != original.decode()
-        path.write_text(edited)
-        _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
-    finally:
-        path.write_bytes(original)
-    return job_counts(output)
-
-
-def test_an_unchanged_rerun_does_nothing(sweep):
-    work, _ = sweep
-    _, output = snakemake(work, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
-    assert job_counts(output) == {}, output[-3000:]
-
-
-def test_a_comment_in_a_kernel_module_reruns_the_simulations(sweep):
-    counts = _dry_run_after_edit(sweep, "sph/kernels.py", "\n# a comment\n")
-    config = merged_config(ROOT / "config" / "test.yaml")
-    assert counts["simulate"] == expected_jobs(config)["simulate"]
-    assert counts["warm_numba_cache"] == 1
-
-
-def test_a_comment_in_a_figure_module_reruns_only_the_figures(sweep):
-    counts = _dry_run_after_edit(sweep, "figures/summary.py", "\n# a comment\n")
-    figures = {k: v for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
-               if k.startswith("figure_")}
-    assert {k: v for k, v in counts.items() if k not in ("all", "total")} == figures
-
-
-def test_an_edit_of_a_scene_file_no_case_uses_reruns_nothing(sweep):
-    assert _dry_run_after_edit(sweep, "scenes/gap.yaml", "\n# a comment\n") == {}
-    # a used scene: a comment changes nothing either, a value reruns its cases
-    assert _dry_run_after_edit(sweep, "scenes/zisis2013.yaml", "\n# a comment\n") == {}
-    counts = _dry_run_after_edit(sweep, "scenes/zisis2013.yaml",
-                                 replace=("alpha_u: 1.0", "alpha_u: 1.1"))
-    assert counts["simulate"] == len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
 
 
 def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):

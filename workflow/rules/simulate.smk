@@ -7,7 +7,7 @@ rule warm_numba_cache:
     output:
         "results/numba_cache_warm.json",
     params:
-        code=code_digest("warm"),
+        code=code_digest("warm-kernels"),
     log:
         "logs/warm_numba_cache.log",
     benchmark:
@@ -16,7 +16,7 @@ rule warm_numba_cache:
         mem_mb=2000,
         runtime=15,
     shell:
-        "sphshock warm kernels --out {output} > {log} 2>&1"
+        "sphshock warm-kernels --out {output} > {log} 2>&1"
 
 
 rule simulate:

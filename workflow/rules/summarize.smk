@@ -32,11 +32,11 @@ rule warm_exact_cache:
     output:
         "results/numba_exact_warm.json",
     params:
-        code=code_digest("warm"),
+        code=code_digest("warm-exact"),
     log:
         "logs/warm_exact_cache.log",
     shell:
-        "sphshock warm exact --out {output} > {log} 2>&1"
+        "sphshock warm-exact --out {output} > {log} 2>&1"
 
 
 rule case_table_layout:
