@@ -6,6 +6,7 @@
 # The grid expansion lives in sphshock/studies/grid.py, the aggregation in
 # sphshock/studies/summary.py; every rule runs one `sphshock` verb.
 
+
 configfile: "config/config.yaml"
 
 
@@ -22,6 +23,6 @@ report: "workflow/report/workflow.rst"
 
 
 rule all:
+    default_target: True
     input:
         all_targets(),
-    default_target: True

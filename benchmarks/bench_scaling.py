@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from sphshock.sph import allpairs
 from sphshock.analysis.work_precision import power_law_fit
-from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
+from sphshock.sph import allpairs
+from sphshock.sph.effects import plan_effects
 from sphshock.sph.solver import run
 
 RESULTS = Path(__file__).parent / "results"
@@ -37,12 +37,11 @@ SOLVER_N = (100, 200, 400, 800, 1600, 3200)
 ALLPAIRS_N = (100, 200, 400, 800, 1600)
 FIT_MIN_N = 200
 ROUNDS = 2
-ALLPAIRS_SECONDS = 1.0        # time at least this long (and at least 3 steps) per n_l
+ALLPAIRS_SECONDS = 1.0  # time at least this long (and at least 3 steps) per n_l
 
 
 def scene_at(n: int):
-    return load_scene("zisis2013", [f"n_per_length={n}", "numerics.dt=null",
-                                    "numerics.cfl=0.1"])
+    return load_scene("zisis2013", [f"n_per_length={n}", "numerics.dt=null", "numerics.cfl=0.1"])
 
 
 def allpairs_seconds_per_step(scene, result) -> tuple[float, int]:
@@ -57,7 +56,7 @@ def allpairs_seconds_per_step(scene, result) -> tuple[float, int]:
 
 
 def main() -> None:
-    run(scene_at(100).model_copy(update={"t_end": 0.01}), progress=False)    # compile or load
+    run(scene_at(100).model_copy(update={"t_end": 0.01}), progress=False)  # compile or load
     rows = {n: {"n_per_length": n, "solver_seconds": np.inf} for n in SOLVER_N}
     for _ in range(ROUNDS):
         for n in SOLVER_N:
@@ -69,9 +68,11 @@ def main() -> None:
             row["solver_seconds"] = min(row["solver_seconds"], result.wall_seconds)
             if n in ALLPAIRS_N and "allpairs_seconds_per_step" not in row:
                 per_step, evaluations = allpairs_seconds_per_step(scene, result)
-                row.update(allpairs_seconds_per_step=per_step,
-                           allpairs_steps_timed=evaluations,
-                           allpairs_seconds=per_step * result.steps)
+                row.update(
+                    allpairs_seconds_per_step=per_step,
+                    allpairs_steps_timed=evaluations,
+                    allpairs_seconds=per_step * result.steps,
+                )
     table = [rows[n] for n in SOLVER_N]
     for row in table:
         row["solver_seconds_per_step"] = row["solver_seconds"] / row["steps"]
@@ -80,42 +81,68 @@ def main() -> None:
             row["allpairs_over_solver"] = row["allpairs_seconds"] / row["solver_seconds"]
 
     def fit(key, ns):
-        points = [(r["n_per_length"], r[key]) for r in table
-                  if r["n_per_length"] in ns and r["n_per_length"] >= FIT_MIN_N and key in r]
+        points = [
+            (r["n_per_length"], r[key])
+            for r in table
+            if r["n_per_length"] in ns and r["n_per_length"] >= FIT_MIN_N and key in r
+        ]
         slope, stderr, count = power_law_fit(*zip(*points))
         return {"exponent": slope, "stderr": stderr, "points": count}
 
-    fits = {"solver_total": fit("solver_seconds", SOLVER_N),
-            "solver_per_step": fit("solver_seconds_per_step", SOLVER_N),
-            "allpairs_total": fit("allpairs_seconds", ALLPAIRS_N),
-            "allpairs_per_step": fit("allpairs_seconds_per_step", ALLPAIRS_N),
-            "steps": fit("steps", SOLVER_N)}
+    fits = {
+        "solver_total": fit("solver_seconds", SOLVER_N),
+        "solver_per_step": fit("solver_seconds_per_step", SOLVER_N),
+        "allpairs_total": fit("allpairs_seconds", ALLPAIRS_N),
+        "allpairs_per_step": fit("allpairs_seconds_per_step", ALLPAIRS_N),
+        "steps": fit("steps", SOLVER_N),
+    }
 
     print("sphshock scaling benchmark: zisis2013 to t = 0.35, dt following h (cfl 0.1), one core")
-    print(f"{'n_l':>6} {'N':>6} {'steps':>6} {'solver s':>9} {'ns/part-step':>13} "
-          f"{'all-pairs s/step':>17} {'all-pairs s (scaled)':>21} {'ratio':>8}")
+    print(
+        f"{'n_l':>6} {'N':>6} {'steps':>6} {'solver s':>9} {'ns/part-step':>13} "
+        f"{'all-pairs s/step':>17} {'all-pairs s (scaled)':>21} {'ratio':>8}"
+    )
     for r in table:
-        ap = (f"{r['allpairs_seconds_per_step']:>17.5f} {r['allpairs_seconds']:>21.1f} "
-              f"{r['allpairs_over_solver']:>7.0f}x" if "allpairs_seconds" in r
-              else f"{'-':>17} {'-':>21} {'-':>8}")
-        print(f"{r['n_per_length']:>6} {r['particles']:>6} {r['steps']:>6} "
-              f"{r['solver_seconds']:>9.3f} {r['solver_ns_per_particle_step']:>13.1f} {ap}")
+        ap = (
+            f"{r['allpairs_seconds_per_step']:>17.5f} {r['allpairs_seconds']:>21.1f} "
+            f"{r['allpairs_over_solver']:>7.0f}x"
+            if "allpairs_seconds" in r
+            else f"{'-':>17} {'-':>21} {'-':>8}"
+        )
+        print(
+            f"{r['n_per_length']:>6} {r['particles']:>6} {r['steps']:>6} "
+            f"{r['solver_seconds']:>9.3f} {r['solver_ns_per_particle_step']:>13.1f} {ap}"
+        )
     print(f"fitted exponents (time ~ n_l^e, n_l >= {FIT_MIN_N}, fixed end time):")
-    for name, label in (("solver_total", "solver, whole run (expect ~2)"),
-                        ("allpairs_total", "all-pairs NumPy, whole run (expect ~3)"),
-                        ("solver_per_step", "solver, one step (expect ~1)"),
-                        ("allpairs_per_step", "all-pairs NumPy, one step (expect ~2)"),
-                        ("steps", "steps (exactly 1)")):
+    for name, label in (
+        ("solver_total", "solver, whole run (expect ~2)"),
+        ("allpairs_total", "all-pairs NumPy, whole run (expect ~3)"),
+        ("solver_per_step", "solver, one step (expect ~1)"),
+        ("allpairs_per_step", "all-pairs NumPy, one step (expect ~2)"),
+        ("steps", "steps (exactly 1)"),
+    ):
         f = fits[name]
-        print(f"  {label:<42} e = {f['exponent']:.2f} ± {f['stderr']:.2f} "
-              f"({f['points']} resolutions)")
+        print(
+            f"  {label:<42} e = {f['exponent']:.2f} ± {f['stderr']:.2f} ({f['points']} resolutions)"
+        )
 
     RESULTS.mkdir(exist_ok=True)
     out = RESULTS / "scaling.json"
-    out.write_text(json.dumps({"scene": "zisis2013", "t_end": 0.35, "cfl": 0.1,
-                               "fit_min_n_per_length": FIT_MIN_N, "rounds": ROUNDS,
-                               "runs": table, "fits": fits,
-                               "date": time.strftime("%Y-%m-%d %H:%M:%S")}, indent=2))
+    out.write_text(
+        json.dumps(
+            {
+                "scene": "zisis2013",
+                "t_end": 0.35,
+                "cfl": 0.1,
+                "fit_min_n_per_length": FIT_MIN_N,
+                "rounds": ROUNDS,
+                "runs": table,
+                "fits": fits,
+                "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+            },
+            indent=2,
+        )
+    )
     print(f"wrote {out}")
 
 

@@ -21,8 +21,14 @@ from .scene import SceneError, builtin_scenes, load_scene
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
 DEFAULT_MARGIN_H = 4.0
-FIGURES = ("errors-vs-alpha-rho", "errors-vs-resolution", "cost-vs-resolution",
-           "stability-map", "momentum-drift", "paper-profiles")
+FIGURES = (
+    "errors-vs-alpha-rho",
+    "errors-vs-resolution",
+    "cost-vs-resolution",
+    "stability-map",
+    "momentum-drift",
+    "paper-profiles",
+)
 
 
 class _Formatter(argparse.HelpFormatter):
@@ -39,36 +45,54 @@ def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> Non
     if many:
         parser.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
     else:
-        parser.add_argument("scene", help="a built-in scene name (`sphshock scenes`) or a YAML path")
-    parser.add_argument("--set", dest="overrides", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="override a scene field, e.g. --set n_per_length=1600 "
-                             "--set numerics.alpha_rho=0.1 (repeatable)")
+        parser.add_argument(
+            "scene", help="a built-in scene name (`sphshock scenes`) or a YAML path"
+        )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scene field, e.g. --set n_per_length=1600 "
+        "--set numerics.alpha_rho=0.1 (repeatable)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sphshock", description=__doc__.splitlines()[0],
-                                     formatter_class=_Formatter)
+    parser = argparse.ArgumentParser(
+        prog="sphshock", description=__doc__.splitlines()[0], formatter_class=_Formatter
+    )
     parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
     def verb(name, help_text):
-        return sub.add_parser(name, help=help_text, description=help_text,
-                              formatter_class=_Formatter)
+        return sub.add_parser(
+            name, help=help_text, description=help_text, formatter_class=_Formatter
+        )
 
     # --- one case -----------------------------------------------------------------------
     p = verb("run", "run one scene and write its netCDF output")
     _scene_arguments(p)
     p.add_argument("--out", required=True, type=Path, help="output netCDF path (.nc)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
-    p.add_argument("--accept-unstable", action="store_true",
-                   help="exit 0 when the run becomes unstable (the file records the failure); "
-                        f"otherwise such a run exits with status {EXIT_UNSTABLE}")
-    p = verb("check", "run scenes and judge them against the exact solution: error tables "
-                      "and profile figures")
+    p.add_argument(
+        "--accept-unstable",
+        action="store_true",
+        help="exit 0 when the run becomes unstable (the file records the failure); "
+        f"otherwise such a run exits with status {EXIT_UNSTABLE}",
+    )
+    p = verb(
+        "check",
+        "run scenes and judge them against the exact solution: error tables and profile figures",
+    )
     _scene_arguments(p, many=True)
-    p.add_argument("--out-dir", type=Path, default=Path("results/check"),
-                   help="where the runs, tables (.csv) and figures (.png) go")
+    p.add_argument(
+        "--out-dir",
+        type=Path,
+        default=Path("results/check"),
+        help="where the runs, tables (.csv) and figures (.png) go",
+    )
     verb("scenes", "list the built-in scenes")
     p = verb("plan", "print the effects plan, time step and cost of a scene")
     _scene_arguments(p)
@@ -79,97 +103,160 @@ def build_parser() -> argparse.ArgumentParser:
     p = verb("errors", "plateau errors of a run against the exact solution")
     p.add_argument("run", type=Path, help="a run's netCDF file")
     p.add_argument("--out", type=Path, help="write the table (.nc or .csv)")
-    p.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
-                   help="plateau margin in smoothing lengths")
+    p.add_argument(
+        "--margin-h",
+        type=float,
+        default=DEFAULT_MARGIN_H,
+        help="plateau margin in smoothing lengths",
+    )
 
     # --- the workflow's steps -------------------------------------------------------------
     p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
     p.add_argument("config", type=Path, help="a workflow config, e.g. config/config.yaml")
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
-    p = verb("warm-kernels", "compile the SPH kernels of the usual effect combinations once, "
-                             "before parallel jobs start")
+    p = verb(
+        "warm-kernels",
+        "compile the SPH kernels of the usual effect combinations once, before parallel jobs start",
+    )
     p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
-    p = verb("warm-exact", "compile the Numba kernels of the exact solutions once, before "
-                           "parallel summaries start")
+    p = verb(
+        "warm-exact",
+        "compile the Numba kernels of the exact solutions once, before parallel summaries start",
+    )
     p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
     p = verb("summarize", "gather a study's runs, benchmarks and error tables into one dataset")
-    p.add_argument("inputs", type=Path, nargs="+",
-                   help="a case table (results/cases.tsv), or with --merge summary files (.nc) "
-                        "of disjoint sets of cases")
+    p.add_argument(
+        "inputs",
+        type=Path,
+        nargs="+",
+        help="a case table (results/cases.tsv), or with --merge summary files (.nc) "
+        "of disjoint sets of cases",
+    )
     p.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
     p.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
     p.add_argument("--layout", help="only the cases of this layout")
-    p.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
-                   help="plateau margin in smoothing lengths")
-    p.add_argument("--reference-cells", type=int,
-                   help="cells of the Godunov reference for the paper's case where the chained "
-                        "exact solution does not reach (default: the exact solution's own)")
-    p.add_argument("--merge", action="store_true",
-                   help="merge summaries (and the CSVs beside them) instead of building one")
-    p = verb("compare", "compare two summaries in everything but costs and provenance; exit 1 "
-                        "when they differ")
+    p.add_argument(
+        "--margin-h",
+        type=float,
+        default=DEFAULT_MARGIN_H,
+        help="plateau margin in smoothing lengths",
+    )
+    p.add_argument(
+        "--reference-cells",
+        type=int,
+        help="cells of the Godunov reference for the paper's case where the chained "
+        "exact solution does not reach (default: the exact solution's own)",
+    )
+    p.add_argument(
+        "--merge",
+        action="store_true",
+        help="merge summaries (and the CSVs beside them) instead of building one",
+    )
+    p = verb(
+        "compare",
+        "compare two summaries in everything but costs and provenance; exit 1 when they differ",
+    )
     p.add_argument("first", type=Path, help="a summary (.nc)")
     p.add_argument("second", type=Path, help="another summary (.nc)")
     p = verb("figure", "draw one figure of a parameter study")
     p.add_argument("name", choices=FIGURES, help="which figure")
-    p.add_argument("inputs", type=Path, nargs="+",
-                   help="the summary (.nc); the runs for momentum-drift; one run for "
-                        "paper-profiles")
+    p.add_argument(
+        "inputs",
+        type=Path,
+        nargs="+",
+        help="the summary (.nc); the runs for momentum-drift; one run for paper-profiles",
+    )
     p.add_argument("--out", type=Path, required=True, help="the figure (.png)")
     p.add_argument("--layout", help="errors-vs-alpha-rho: the layout")
-    p.add_argument("--n-per-length", type=int,
-                   help="errors-vs-alpha-rho, stability-map: the resolution drawn")
-    p.add_argument("--measure", action="append",
-                   help="errors-vs-*: an error variable (repeatable; default: the usual ones)")
+    p.add_argument(
+        "--n-per-length", type=int, help="errors-vs-alpha-rho, stability-map: the resolution drawn"
+    )
+    p.add_argument(
+        "--measure",
+        action="append",
+        help="errors-vs-*: an error variable (repeatable; default: the usual ones)",
+    )
     p.add_argument("--times", type=float, nargs="+", help="paper-profiles: the output times")
     p = verb("accuracy", "the accuracy-cost study: its summary, figures and timing repeats")
     steps = p.add_subparsers(dest="step", required=True, metavar="STEP")
-    s = steps.add_parser("summarize", help="runs -> accuracy_cost.nc and the text table",
-                         formatter_class=_Formatter)
+    s = steps.add_parser(
+        "summarize", help="runs -> accuracy_cost.nc and the text table", formatter_class=_Formatter
+    )
     s.add_argument("cases", type=Path, help="the accuracy case table (tsv)")
     s.add_argument("--effects", type=Path, help="the effect-run table (tsv)")
-    s.add_argument("--thresholds", type=float, nargs="+", required=True,
-                   help="error thresholds of the cheapest-setting table")
+    s.add_argument(
+        "--thresholds",
+        type=float,
+        nargs="+",
+        required=True,
+        help="error thresholds of the cheapest-setting table",
+    )
     s.add_argument("--variable", required=True, choices=["rho", "u", "p"])
     s.add_argument("--target", required=True, help="error measure of the cheapest settings")
-    s.add_argument("--fit-min-n", type=float, required=True,
-                   help="fit convergence orders over n_per_length >= this")
-    s.add_argument("--cost", required=True,
-                   choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
-                   help="the time of the work-precision axis, fronts and cheapest settings")
-    s.add_argument("--margin-h", type=float, default=DEFAULT_MARGIN_H,
-                   help="plateau margin in smoothing lengths")
+    s.add_argument(
+        "--fit-min-n",
+        type=float,
+        required=True,
+        help="fit convergence orders over n_per_length >= this",
+    )
+    s.add_argument(
+        "--cost",
+        required=True,
+        choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
+        help="the time of the work-precision axis, fronts and cheapest settings",
+    )
+    s.add_argument(
+        "--margin-h",
+        type=float,
+        default=DEFAULT_MARGIN_H,
+        help="plateau margin in smoothing lengths",
+    )
     s.add_argument("--reference-cells", type=int, help="as for `sphshock summarize`")
     s.add_argument("--out", type=Path, required=True, help="accuracy_cost.nc")
     s.add_argument("--text", type=Path, help="write the text table here too")
     s.add_argument("--csv", type=Path, help="the tidy per-case, time and plateau table")
-    s = steps.add_parser("figures", help="the work-precision, cost and effect figures",
-                         formatter_class=_Formatter)
+    s = steps.add_parser(
+        "figures", help="the work-precision, cost and effect figures", formatter_class=_Formatter
+    )
     s.add_argument("summary", type=Path, help="accuracy_cost.nc")
     s.add_argument("--work-precision", type=Path, help="work-precision figure (.png)")
     s.add_argument("--cost", type=Path, help="cost against resolution (.png)")
     s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
-    s = steps.add_parser("table", help="print the text table of accuracy_cost.nc",
-                         formatter_class=_Formatter)
+    s = steps.add_parser(
+        "table", help="print the text table of accuracy_cost.nc", formatter_class=_Formatter
+    )
     s.add_argument("summary", type=Path)
-    s = steps.add_parser("keep-fastest", help="of repeated runs keep the fastest (solver CPU)",
-                         formatter_class=_Formatter)
+    s = steps.add_parser(
+        "keep-fastest",
+        help="of repeated runs keep the fastest (solver CPU)",
+        formatter_class=_Formatter,
+    )
     s.add_argument("runs", type=Path, nargs="+")
     s.add_argument("--out", type=Path, required=True)
-    p = verb("stability-map", "classify a stability study's cases, read off the limiting "
-                              "density ratios, draw the map")
+    p = verb(
+        "stability-map",
+        "classify a stability study's cases, read off the limiting density ratios, draw the map",
+    )
     p.add_argument("summary", type=Path, help="the stability study's summary (.nc)")
-    p.add_argument("--measure", required=True,
-                   help="error variable of the summary judged against --threshold")
-    p.add_argument("--threshold", type=float, required=True,
-                   help="largest worst-plateau error of a case counted accurate")
+    p.add_argument(
+        "--measure", required=True, help="error variable of the summary judged against --threshold"
+    )
+    p.add_argument(
+        "--threshold",
+        type=float,
+        required=True,
+        help="largest worst-plateau error of a case counted accurate",
+    )
     p.add_argument("--n-per-length", type=int, help="resolution of the map's main rows")
     p.add_argument("--cases", type=Path, required=True, help="the classified cases (CSV)")
     p.add_argument("--limits", type=Path, required=True, help="the limits (CSV)")
     p.add_argument("--text", type=Path, required=True, help="the answer and the limits (text)")
     p.add_argument("--figure", type=Path, required=True, help="the map (PNG)")
-    p = verb("treatments", "compare the interface treatments of a study: measures per case, "
-                           "work-precision figure, headline on the paper's benchmark")
+    p = verb(
+        "treatments",
+        "compare the interface treatments of a study: measures per case, "
+        "work-precision figure, headline on the paper's benchmark",
+    )
     p.add_argument("summary", type=Path, help="the treatments summary (.nc)")
     p.add_argument("--figure", type=Path, required=True, help="work-precision figure (PNG)")
     p.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
@@ -202,6 +289,7 @@ def _study_error(message: str) -> Exception:
 
 # --- one case ---------------------------------------------------------------------------
 
+
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     if args.out.suffix != ".nc":
@@ -213,20 +301,25 @@ def cmd_run(args) -> int:
 
     plan = plan_effects(scene)
     if not args.quiet:
-        print(f"sphshock: scene {scene.name}, {scene.n_per_length} particles per unit length, "
-              f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
-              file=sys.stderr)
+        print(
+            f"sphshock: scene {scene.name}, {scene.n_per_length} particles per unit length, "
+            f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
+            file=sys.stderr,
+        )
     result = run(scene, plan, progress=False if args.quiet else None)
     write_netcdf(run_dataset(result), args.out)
     if not result.completed:
-        print(f"error: {result.failure['message']}; wrote {args.out} (status failed)",
-              file=sys.stderr)
+        print(
+            f"error: {result.failure['message']}; wrote {args.out} (status failed)", file=sys.stderr
+        )
         return 0 if args.accept_unstable else EXIT_UNSTABLE
     if not args.quiet:
-        print(f"sphshock: wrote {args.out}: {result.steps} steps of {result.particles.count} "
-              f"particles in {result.wall_seconds:.2f} s "
-              f"({result.particle_steps_per_second / 1e6:.2f} M particle-steps/s)",
-              file=sys.stderr)
+        print(
+            f"sphshock: wrote {args.out}: {result.steps} steps of {result.particles.count} "
+            f"particles in {result.wall_seconds:.2f} s "
+            f"({result.particle_steps_per_second / 1e6:.2f} M particle-steps/s)",
+            file=sys.stderr,
+        )
     return 0
 
 
@@ -249,17 +342,21 @@ def cmd_plan(args) -> int:
     print("effects:")
     print(plan.summary())
     dt, limit = scene.time_step(), scene.cfl_limit()
-    print(f"time step: dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
-          f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x")
+    print(
+        f"time step: dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
+        f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x"
+    )
     times = output_schedule(scene)
     print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}")
     for t in times[1:]:
         print(f"\npredicted waves and plateaus at t = {t:g}:")
         print(plateau_table(scene, t))
     cost = estimate_cost(scene, plan)
-    print(f"\nestimated cost: {cost['particles']} particles x {cost['steps']} steps at "
-          f"{cost['ns_per_particle_step']:.0f} ns per particle-step (measured here) = "
-          f"{cost['seconds']:.3g} s")
+    print(
+        f"\nestimated cost: {cost['particles']} particles x {cost['steps']} steps at "
+        f"{cost['ns_per_particle_step']:.0f} ns per particle-step (measured here) = "
+        f"{cost['seconds']:.3g} s"
+    )
     return 0
 
 
@@ -280,8 +377,10 @@ def cmd_errors(args) -> int:
 
     ds = read_netcdf(args.run)
     table = error_table(ds, margin_h=args.margin_h)
-    print(f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
-          f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h")
+    print(
+        f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
+        f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h"
+    )
     print(compact_table(table))
     if args.out:
         write_error_table(table, args.out)
@@ -289,7 +388,7 @@ def cmd_errors(args) -> int:
 
 
 def cmd_check(args) -> int:
-    scenes = [load_scene(name, args.overrides) for name in args.scenes]   # validate all first
+    scenes = [load_scene(name, args.overrides) for name in args.scenes]  # validate all first
     from .analysis.plateau_errors import compact_table, error_table, write_error_table
     from .figures.profiles import profile_figure
     from .io import write_netcdf
@@ -305,13 +404,16 @@ def cmd_check(args) -> int:
         write_error_table(table, stem.with_suffix(".csv"))
         times = [t for t in output_schedule(scene) if t > 0 and t in result.times]
         profile_figure(ds, times, stem.with_suffix(".png"))
-        print(f"\n{scene.name} (n_per_length = {scene.n_per_length}, {ds.attrs['status']}): "
-              f"{stem}.nc, .csv, .png")
+        print(
+            f"\n{scene.name} (n_per_length = {scene.n_per_length}, {ds.attrs['status']}): "
+            f"{stem}.nc, .csv, .png"
+        )
         print(compact_table(table.where(table.time > 0, drop=True)))
     return 0
 
 
 # --- the workflow's steps -----------------------------------------------------------------
+
 
 def cmd_cases(args) -> int:
     from .studies.config import load_config
@@ -320,8 +422,10 @@ def cmd_cases(args) -> int:
     study = Study(load_config(args.config), workdir=Path.cwd())
     for case in study.cases:
         if args.commands:
-            print(f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
-                  f"--accept-unstable {study.shell_arguments(case)}")
+            print(
+                f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
+                f"--accept-unstable {study.shell_arguments(case)}"
+            )
         else:
             print(case.run_path)
     print(f"{len(study.cases)} cases", file=sys.stderr)
@@ -352,14 +456,18 @@ def cmd_summarize(args) -> int:
         if len(args.inputs) != 1:
             raise _study_error("summarize: give one case table (or --merge with summary files)")
         cases = read_case_table(args.inputs[0], args.layout)
-        ds, tidy = build_summary(cases, margin_h=args.margin_h,
-                                 reference_cells=args.reference_cells)
+        ds, tidy = build_summary(
+            cases, margin_h=args.margin_h, reference_cells=args.reference_cells
+        )
     write_summary(ds, args.out)
     if args.csv:
         write_csv(tidy, args.csv)
     n, ok = ds.attrs["n_cases"], ds.attrs["n_completed"]
-    print(f"sphshock summarize: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
-          + (f", {args.csv}" if args.csv else ""), file=sys.stderr)
+    print(
+        f"sphshock summarize: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
+        + (f", {args.csv}" if args.csv else ""),
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -370,8 +478,10 @@ def cmd_compare(args) -> int:
     problems, compared = summary_differences(read_netcdf(args.first), read_netcdf(args.second))
     for line in problems:
         print(line)
-    print(f"sphshock compare: {len(compared)} variables and coordinates compared, "
-          f"{len(problems)} differences ({args.first} against {args.second})")
+    print(
+        f"sphshock compare: {len(compared)} variables and coordinates compared, "
+        f"{len(problems)} differences ({args.first} against {args.second})"
+    )
     return 1 if problems else 0
 
 
@@ -394,8 +504,9 @@ def cmd_figure(args) -> int:
         ds = read_netcdf(args.inputs[0])
         if args.name == "errors-vs-alpha-rho":
             needs("layout", "n_per_length")
-            out = figures.errors_vs_alpha_rho(ds, args.layout, args.n_per_length, args.out,
-                                              args.measure)
+            out = figures.errors_vs_alpha_rho(
+                ds, args.layout, args.n_per_length, args.out, args.measure
+            )
         elif args.name == "errors-vs-resolution":
             out = figures.errors_vs_resolution(ds, args.out, args.measure)
         elif args.name == "cost-vs-resolution":
@@ -421,9 +532,17 @@ def cmd_accuracy(args) -> int:
     if args.step == "summarize":
         cases = read_case_table(args.cases)
         effects = pd.read_csv(args.effects, sep="\t") if args.effects else None
-        ds, tidy = build(cases, effects, thresholds=args.thresholds, variable=args.variable,
-                         target=args.target, fit_min_n=args.fit_min_n, cost=args.cost,
-                         margin_h=args.margin_h, reference_cells=args.reference_cells)
+        ds, tidy = build(
+            cases,
+            effects,
+            thresholds=args.thresholds,
+            variable=args.variable,
+            target=args.target,
+            fit_min_n=args.fit_min_n,
+            cost=args.cost,
+            margin_h=args.margin_h,
+            reference_cells=args.reference_cells,
+        )
         write_summary(ds, args.out)
         if args.csv:
             write_csv(tidy, args.csv)
@@ -436,8 +555,11 @@ def cmd_accuracy(args) -> int:
     if args.step == "table":
         print(text_report(ds), end="")
         return 0
-    for kind, draw in (("work_precision", work_precision_figure), ("cost", cost_figure),
-                       ("effects", effects_figure)):
+    for kind, draw in (
+        ("work_precision", work_precision_figure),
+        ("cost", cost_figure),
+        ("effects", effects_figure),
+    ):
         out = getattr(args, kind)
         if out:
             if kind == "effects" and "effect_wall_seconds" not in ds:
@@ -459,8 +581,10 @@ def cmd_stability_map(args) -> int:
     write_text(text, args.text)
     stability_map_figure(table, lim, args.figure, args.n_per_length)
     print(text, end="")
-    print(f"sphshock stability-map: wrote {args.cases}, {args.limits}, {args.text}, "
-          f"{args.figure}", file=sys.stderr)
+    print(
+        f"sphshock stability-map: wrote {args.cases}, {args.limits}, {args.text}, {args.figure}",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -478,10 +602,15 @@ def cmd_treatments(args) -> int:
         text = headline_report(measures, args.headline_layout, args.headline_n)
         write_text(text, args.headline)
         print(text)
-    print(f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
-          file=sys.stderr)
+    print(
+        f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
+        file=sys.stderr,
+    )
     return 0
 
 
-COMMANDS = {name.removeprefix("cmd_").replace("_", "-"): handler
-            for name, handler in dict(globals()).items() if name.startswith("cmd_")}
+COMMANDS = {
+    name.removeprefix("cmd_").replace("_", "-"): handler
+    for name, handler in dict(globals()).items()
+    if name.startswith("cmd_")
+}

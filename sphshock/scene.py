@@ -16,11 +16,10 @@ import math
 import warnings
 from importlib import resources
 from pathlib import Path
-from typing import Literal, Optional
+from typing import Literal
 
 import yaml
-from pydantic import (BaseModel, ConfigDict, Field, ValidationError,
-                      field_validator, model_validator)
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 SCENE_DIR = resources.files("sphshock") / "scenes"
 
@@ -59,8 +58,8 @@ class Numerics(_Strict):
     beta: float = Field(2.0, ge=0, description="signal-speed factor, eq. (21)")
     eta: float = Field(1.2, gt=0, description="smoothing-length factor, eq. (11)")
     kappa: float = Field(4.0, gt=0, description="kernel support in units of h")
-    dt: Optional[float] = Field(None, gt=0, description="fixed time step")
-    cfl: Optional[float] = Field(None, gt=0, le=1, description="safety factor omega of eq. (20)")
+    dt: float | None = Field(None, gt=0, description="fixed time step")
+    cfl: float | None = Field(None, gt=0, le=1, description="safety factor omega of eq. (20)")
     momentum_tolerance: float = Field(1e-10, gt=0, description="largest relative momentum drift")
     energy_tolerance: float = Field(1e-3, ge=0, description="largest relative energy rise")
     # Omega of eq. (12) summed over masses / rho_i (the paper) or over volumes m_j/rho_j:
@@ -70,8 +69,10 @@ class Numerics(_Strict):
     @model_validator(mode="after")
     def _one_time_step_rule(self):
         if self.dt is not None and self.cfl is not None:
-            raise ValueError("give either numerics.dt or numerics.cfl, not both "
-                             "(set numerics.dt=null to use the CFL factor)")
+            raise ValueError(
+                "give either numerics.dt or numerics.cfl, not both "
+                "(set numerics.dt=null to use the CFL factor)"
+            )
         return self
 
 
@@ -111,25 +112,35 @@ class Scene(_Strict):
         problems = []
         for k, layer in enumerate(self.layers):
             if layer.material not in self.materials:
-                problems.append(f"layers.{k}.material: unknown material {layer.material!r}; "
-                                f"define it under materials (known: {', '.join(self.materials)})")
+                problems.append(
+                    f"layers.{k}.material: unknown material {layer.material!r}; "
+                    f"define it under materials (known: {', '.join(self.materials)})"
+                )
             x0, x1 = layer.x
             if not x1 > x0:
-                problems.append(f"layers.{k}.x: empty layer [{x0}, {x1}); the right edge "
-                                "must be larger than the left edge")
+                problems.append(
+                    f"layers.{k}.x: empty layer [{x0}, {x1}); the right edge "
+                    "must be larger than the left edge"
+                )
             elif x1 - x0 < (1 - LATTICE_TOL) / self.n_per_length:
-                problems.append(f"layers.{k}.x: layer [{x0}, {x1}) is thinner than one particle "
-                                f"spacing 1/n_per_length = {1 / self.n_per_length:g}; make it "
-                                "thicker or raise n_per_length")
+                problems.append(
+                    f"layers.{k}.x: layer [{x0}, {x1}) is thinner than one particle "
+                    f"spacing 1/n_per_length = {1 / self.n_per_length:g}; make it "
+                    "thicker or raise n_per_length"
+                )
             if x0 < 0:
-                problems.append(f"layers.{k}.x: the lattice starts at x = 0 (eq. 18); "
-                                f"move the layer [{x0}, {x1}) to x >= 0")
+                problems.append(
+                    f"layers.{k}.x: the lattice starts at x = 0 (eq. 18); "
+                    f"move the layer [{x0}, {x1}) to x >= 0"
+                )
         for k in range(1, len(self.layers)):
             left, right = self.layers[k - 1].x, self.layers[k].x
             if right[0] < left[1] - LATTICE_TOL / self.n_per_length:
-                problems.append(f"layers.{k}.x: layer [{right[0]}, {right[1]}) overlaps layer "
-                                f"{k - 1} [{left[0]}, {left[1]}); list layers in order along x "
-                                "without overlap")
+                problems.append(
+                    f"layers.{k}.x: layer [{right[0]}, {right[1]}) overlaps layer "
+                    f"{k - 1} [{left[0]}, {left[1]}); list layers in order along x "
+                    "without overlap"
+                )
         for k, t in enumerate(self.output_times):
             if not 0 <= t <= self.t_end:
                 problems.append(f"output_times.{k}: {t} is outside [0, t_end = {self.t_end}]")
@@ -138,9 +149,11 @@ class Scene(_Strict):
         if self.numerics.dt is not None and not problems:
             limit = self.cfl_limit()
             if self.numerics.dt > limit:
-                problems.append(f"numerics.dt: {self.numerics.dt:g} is above the CFL limit (20) "
-                                f"min h/(c + u_impact) = {limit:.4g} of this scene; use a smaller "
-                                "dt or numerics.cfl (e.g. 0.1)")
+                problems.append(
+                    f"numerics.dt: {self.numerics.dt:g} is above the CFL limit (20) "
+                    f"min h/(c + u_impact) = {limit:.4g} of this scene; use a smaller "
+                    "dt or numerics.cfl (e.g. 0.1)"
+                )
         if problems:
             raise ValueError("; ".join(problems))
         return self
@@ -195,8 +208,9 @@ class Scene(_Strict):
         out.append({"x": prev.x[1], "left": prev.material, "right": None})
         for entry in out:
             a, b = entry["left"], entry["right"]
-            entry["material_jump"] = (a is not None and b is not None
-                                      and self.materials[a] != self.materials[b])
+            entry["material_jump"] = (
+                a is not None and b is not None and self.materials[a] != self.materials[b]
+            )
         return out
 
     def to_yaml(self) -> str:
@@ -205,14 +219,17 @@ class Scene(_Strict):
 
 # --- loading -------------------------------------------------------------------------
 
+
 def builtin_names() -> list[str]:
     return sorted(p.name[:-5] for p in SCENE_DIR.iterdir() if p.name.endswith(".yaml"))
 
 
 def builtin_scenes() -> dict[str, str]:
     """Built-in scene names and their one-line descriptions."""
-    return {name: _read_yaml(SCENE_DIR / f"{name}.yaml", name).get("description", "")
-            for name in builtin_names()}
+    return {
+        name: _read_yaml(SCENE_DIR / f"{name}.yaml", name).get("description", "")
+        for name in builtin_names()
+    }
 
 
 def load_scene(name_or_path: str | Path, overrides: list[str] | dict | None = None) -> Scene:
@@ -229,13 +246,16 @@ def load_scene(name_or_path: str | Path, overrides: list[str] | dict | None = No
     elif path.exists():
         data = _read_yaml(path, source)
     else:
-        raise SceneError(f"scene {source!r}: no such built-in scene or file; built-in scenes: "
-                         f"{', '.join(builtin_names())}")
+        raise SceneError(
+            f"scene {source!r}: no such built-in scene or file; built-in scenes: "
+            f"{', '.join(builtin_names())}"
+        )
     return scene_from_dict(data, overrides, source)
 
 
-def scene_from_dict(data: dict, overrides: list[str] | dict | None = None,
-                    source: str = "scene") -> Scene:
+def scene_from_dict(
+    data: dict, overrides: list[str] | dict | None = None, source: str = "scene"
+) -> Scene:
     data = copy.deepcopy(data)
     for key, value in _parse_overrides(overrides, source):
         _set_dotted(data, key, value, source)
@@ -249,13 +269,15 @@ def scene_from_dict(data: dict, overrides: list[str] | dict | None = None,
 
 def _read_yaml(path, source: str) -> dict:
     try:
-        data = yaml.safe_load(Path(path).read_text() if isinstance(path, (str, Path))
-                              else path.read_text())
+        data = yaml.safe_load(
+            Path(path).read_text() if isinstance(path, (str, Path)) else path.read_text()
+        )
     except yaml.YAMLError as err:
         raise SceneError(f"scene {source!r}: not valid YAML: {err}".replace("\n", " ")) from None
     if not isinstance(data, dict):
-        raise SceneError(f"scene {source!r}: the file must hold a mapping (name:, materials:, "
-                         "layers:, ...)")
+        raise SceneError(
+            f"scene {source!r}: the file must hold a mapping (name:, materials:, layers:, ...)"
+        )
     return data
 
 
@@ -268,12 +290,16 @@ def _parse_overrides(overrides, source):
     for item in overrides:
         key, sep, text = item.partition("=")
         if not sep or not key:
-            raise SceneError(f"scene {source!r}: override {item!r} must look like key=value, "
-                             "e.g. numerics.alpha_rho=0.1")
+            raise SceneError(
+                f"scene {source!r}: override {item!r} must look like key=value, "
+                "e.g. numerics.alpha_rho=0.1"
+            )
         try:
             value = yaml.safe_load(text)
         except yaml.YAMLError:
-            raise SceneError(f"scene {source!r}: override {item!r}: the value is not valid YAML")
+            raise SceneError(
+                f"scene {source!r}: override {item!r}: the value is not valid YAML"
+            ) from None
         pairs.append((key.strip(), value))
     return pairs
 
@@ -283,15 +309,19 @@ def _set_dotted(data: dict, key: str, value, source: str) -> None:
     node = data
     for depth, part in enumerate(parts):
         last = depth == len(parts) - 1
-        where = ".".join(parts[:depth + 1])
+        where = ".".join(parts[: depth + 1])
         if isinstance(node, list):
             if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
-                raise SceneError(f"scene {source!r}: override {key}: {where} is not an index of a "
-                                 f"list of {len(node)}")
+                raise SceneError(
+                    f"scene {source!r}: override {key}: {where} is not an index of a "
+                    f"list of {len(node)}"
+                )
             part = int(part)
         elif not isinstance(node, dict):
-            raise SceneError(f"scene {source!r}: override {key}: {'.'.join(parts[:depth])} "
-                             "holds a value, not a mapping")
+            raise SceneError(
+                f"scene {source!r}: override {key}: {'.'.join(parts[:depth])} "
+                "holds a value, not a mapping"
+            )
         if last:
             node[part] = value
         else:
@@ -319,6 +349,8 @@ def _warn_off_lattice(scene: Scene, source: str) -> None:
     for k, layer in enumerate(scene.layers):
         for edge in layer.x:
             if abs(edge * n - round(edge * n)) > LATTICE_TOL * max(1.0, abs(edge * n)):
-                warnings.warn(f"scene {source!r}: layers.{k}.x edge {edge} is not on the particle "
-                              f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}",
-                              stacklevel=3)
+                warnings.warn(
+                    f"scene {source!r}: layers.{k}.x edge {edge} is not on the particle "
+                    f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}",
+                    stacklevel=3,
+                )

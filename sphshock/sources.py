@@ -53,7 +53,7 @@ def imported_modules(name: str, nodes=None) -> set[str]:
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 anchor = package.split(".")
-                anchor = anchor[:len(anchor) - node.level + 1]
+                anchor = anchor[: len(anchor) - node.level + 1]
                 base = ".".join(anchor + ([node.module] if node.module else []))
             else:
                 base = node.module or ""
@@ -72,7 +72,7 @@ def closure(modules, leaves=()) -> set[str]:
             continue
         seen.add(name)
         parts = name.split(".")
-        todo.extend(".".join(parts[:k]) for k in range(1, len(parts)))   # parent packages
+        todo.extend(".".join(parts[:k]) for k in range(1, len(parts)))  # parent packages
         if name not in leaves:
             todo.extend(imported_modules(name))
     return seen
@@ -82,10 +82,14 @@ def handler_nodes(verb: str) -> list:
     """The module-level statements of the CLI but its handlers, and the handler of `verb`."""
     tree = ast.parse(module_file(CLI_MODULE).read_text())
     handler = "cmd_" + verb.replace("-", "_")
-    top = [node for node in tree.body
-           if not (isinstance(node, ast.FunctionDef) and node.name.startswith("cmd_"))]
-    mine = [node for node in tree.body
-            if isinstance(node, ast.FunctionDef) and node.name == handler]
+    top = [
+        node
+        for node in tree.body
+        if not (isinstance(node, ast.FunctionDef) and node.name.startswith("cmd_"))
+    ]
+    mine = [
+        node for node in tree.body if isinstance(node, ast.FunctionDef) and node.name == handler
+    ]
     if not mine:
         raise ValueError(f"sphshock has no verb {verb!r} (no {handler} in {CLI_MODULE})")
     top_imports = [n for n in top if isinstance(n, (ast.Import, ast.ImportFrom))]

@@ -4,12 +4,12 @@ import functools
 
 import pytest
 
-from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
+from sphshock.sph.effects import plan_effects
 from sphshock.sph.solver import run
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def cached_run(name: str, *overrides: str):
     scene = load_scene(name, list(overrides))
     return run(scene, plan_effects(scene), progress=False)

@@ -21,9 +21,23 @@ def test_run_writes_a_self_describing_dataset(tmp_path):
     assert main(["run", "zisis2013", "--out", str(out), "--quiet", *SHORT]) == 0
     with xr.open_dataset(out, engine="netcdf4") as ds:
         assert ds.sizes["time"] == 3 and ds.sizes["particle"] == 110
-        for name in ("x", "u", "rho", "p", "h", "mass", "material", "momentum",
-                     "momentum_change", "total_mass", "energy", "rho_min", "rho_max",
-                     "h_min", "h_max"):
+        for name in (
+            "x",
+            "u",
+            "rho",
+            "p",
+            "h",
+            "mass",
+            "material",
+            "momentum",
+            "momentum_change",
+            "total_mass",
+            "energy",
+            "rho_min",
+            "rho_max",
+            "h_min",
+            "h_max",
+        ):
             assert ds[name].attrs["units"] == "1" and ds[name].attrs["long_name"], name
         assert ds.attrs["status"] == "completed" and ds.attrs["completed"] == 1
         assert ds.attrs["material_names"] == "alpha,beta,gamma"
@@ -40,8 +54,9 @@ def test_run_writes_a_self_describing_dataset(tmp_path):
 
 
 def test_python_dash_m_and_scenes_listing(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "sphshock", "scenes"], capture_output=True,
-                         text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "sphshock", "scenes"], capture_output=True, text=True, check=True
+    ).stdout
     for name in ("zisis2013", "bilayer", "homogeneous", "gap"):
         assert name in out
 
@@ -57,16 +72,44 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys):
 
 def test_unstable_run_exits_3_and_keeps_what_it_had(tmp_path, capsys):
     out = tmp_path / "u.nc"
-    code = main(["run", "zisis2013", "--out", str(out), "--quiet", "--set", "n_per_length=100",
-                 "--set", "effects.viscosity=off", "--set", "output_times=[0.0, 0.1]"])
+    code = main(
+        [
+            "run",
+            "zisis2013",
+            "--out",
+            str(out),
+            "--quiet",
+            "--set",
+            "n_per_length=100",
+            "--set",
+            "effects.viscosity=off",
+            "--set",
+            "output_times=[0.0, 0.1]",
+        ]
+    )
     assert code == EXIT_UNSTABLE
     assert "unstable at t =" in capsys.readouterr().err
     with xr.open_dataset(out) as ds:
         assert ds.attrs["status"] == "failed"
         assert ds.attrs["failure_criterion"] and ds.attrs["failure_particle"] >= 0
-        assert list(ds.time.values) == [0.0]           # only the last good output
-    assert main(["run", "zisis2013", "--out", str(out), "--quiet", "--accept-unstable",
-                 "--set", "n_per_length=100", "--set", "effects.viscosity=off"]) == 0
+        assert list(ds.time.values) == [0.0]  # only the last good output
+    assert (
+        main(
+            [
+                "run",
+                "zisis2013",
+                "--out",
+                str(out),
+                "--quiet",
+                "--accept-unstable",
+                "--set",
+                "n_per_length=100",
+                "--set",
+                "effects.viscosity=off",
+            ]
+        )
+        == 0
+    )
 
 
 def test_failed_write_leaves_no_file(tmp_path, monkeypatch):

@@ -7,8 +7,8 @@ import numpy as np
 import xarray as xr
 
 from sphshock.cli import main
-from sphshock.sph.effects import plan_effects
 from sphshock.scene import load_scene
+from sphshock.sph.effects import plan_effects
 from sphshock.sph.solver import run
 
 AUTO = ["effects.variable_h=auto", "effects.viscosity=auto", "effects.mass_flux=auto"]
@@ -65,9 +65,10 @@ def test_mass_flux_off_equals_alpha_rho_zero():
 
 
 def test_viscosity_off_equals_alpha_u_zero():
-    weak = ["layers.0.u=0.1"]            # stays stable without viscosity
-    assert_same(final_state("effects.viscosity=off", *weak),
-                final_state("numerics.alpha_u=0", *weak))
+    weak = ["layers.0.u=0.1"]  # stays stable without viscosity
+    assert_same(
+        final_state("effects.viscosity=off", *weak), final_state("numerics.alpha_u=0", *weak)
+    )
 
 
 def test_constant_h_keeps_the_initial_smoothing_length():
@@ -82,5 +83,7 @@ def test_effects_and_reasons_are_in_the_output(tmp_path):
     with xr.open_dataset(out) as ds:
         effects = json.loads(ds.attrs["effects"])
         assert ds.attrs["effects_used"] == "variable_h viscosity"
-    assert effects["mass_flux"] == {"on": False,
-                                    "reason": "auto: no material interface with a jump in rho0 or Ca"}
+    assert effects["mass_flux"] == {
+        "on": False,
+        "reason": "auto: no material interface with a jump in rho0 or Ca",
+    }

@@ -61,13 +61,20 @@ def synthetic_run(name, times, overrides=None, perturb=None, shock_ramp=None):
         for v in ("rho", "u", "p"):
             out[v].append(fields[v])
         out["h"].append(ETA * mass / fields["rho"])
-    data = {v: (("time", "particle"), np.array(out[v]), {"long_name": v, "units": "1"})
-            for v in out}
+    data = {
+        v: (("time", "particle"), np.array(out[v]), {"long_name": v, "units": "1"}) for v in out
+    }
     data["mass"] = ("particle", mass, {"long_name": "particle mass", "units": "1"})
     data["material"] = ("particle", material, {"long_name": "material index", "units": "1"})
-    return xr.Dataset(data, coords={"time": ("time", np.array(times, float))},
-                      attrs={"scene": scene.to_yaml(), "material_names": ",".join(names),
-                             "title": "synthetic run"})
+    return xr.Dataset(
+        data,
+        coords={"time": ("time", np.array(times, float))},
+        attrs={
+            "scene": scene.to_yaml(),
+            "material_names": ",".join(names),
+            "title": "synthetic run",
+        },
+    )
 
 
 def rows(table, kind, **match):
@@ -150,7 +157,7 @@ def test_margin_excludes_particles_near_the_plateau_ends():
 
 def test_interface_spike_gives_that_oscillation():
     sol = exact_solution("zisis2013", 0.1)
-    c1, c2 = sol.contacts[0], sol.contacts[1]          # gamma|alpha (shocked), alpha|beta (rest)
+    c1, c2 = sol.contacts[0], sol.contacts[1]  # gamma|alpha (shocked), alpha|beta (rest)
 
     def perturb(t, X, layer, f):
         f["p"][np.argmin(np.abs(X - c1["x"]))] += 0.05
@@ -185,8 +192,8 @@ def test_profile_l1_of_uniform_offsets():
     table = error_table(synthetic_run("zisis2013", [0.1, 0.2], perturb=perturb))
     prof = rows(table, "profile")
     assert np.allclose(prof["l1_rho"].values, 0.004, rtol=1e-9)
-    assert np.allclose(prof["l1_u"].values, 0.003, rtol=1e-9)      # u_scale = |u_impact| = 1
-    assert np.allclose(prof["l1_p"].values, 0.002, rtol=1e-9)      # p_scale = p* = 0.6404
+    assert np.allclose(prof["l1_u"].values, 0.003, rtol=1e-9)  # u_scale = |u_impact| = 1
+    assert np.allclose(prof["l1_p"].values, 0.002, rtol=1e-9)  # p_scale = p* = 0.6404
     # in the layers at rest u_exact = 0: the velocity error is relative to u_impact
     rest = rows(table, "plateau", material="beta", time=0.1)
     assert rest["scale_u"].item() == 1.0
@@ -216,7 +223,7 @@ def test_a_nearly_pressure_free_plateau_is_measured_against_the_impact_pressure(
 
 def test_after_valid_until_the_reference_is_used():
     ds = synthetic_run("zisis2013", [0.1], perturb=None)
-    ds = ds.assign_coords(time=[0.35])                 # pretend the state is at t = 0.35
+    ds = ds.assign_coords(time=[0.35])  # pretend the state is at t = 0.35
     table = error_table(ds, n_cells=4000)
     assert set(table["solution"].values) == {"reference"}
     assert 0 < table["exact_uncertainty_l1_rho"].values[0] < 1e-3
@@ -256,6 +263,7 @@ def test_write_error_table_nc_and_csv(clean, tmp_path):
 def test_profile_figure_draws(clean, tmp_path):
     pytest.importorskip("matplotlib")
     from sphshock.figures.profiles import profile_figure, sph_interpolation, wave_diagram
+
     ds, _ = clean
     path = profile_figure(ds, [0.1, 0.2], tmp_path / "profiles.png")
     assert path.exists() and path.stat().st_size > 10_000

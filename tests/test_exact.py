@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from sphshock.exact.base import CavitationError
+from sphshock.exact.godunov import reference_profiles
 from sphshock.exact.riemann import MaterialState, riemann
 from sphshock.exact.solution import exact_dataset, exact_solution, plateau_table
-from sphshock.exact.godunov import reference_profiles
 from sphshock.exact.waves import wave_pattern
 from sphshock.scene import load_scene
 
@@ -29,22 +29,22 @@ from sphshock.scene import load_scene
 def wave_curve(p, K: MaterialState):
     """u change across the wave of side K at star pressure p (Toro's f_K)."""
     rho = K.rho0 + K.Ca * p
-    if p > K.p:           # shock: |du| = c (rho - rho_K)/sqrt(rho rho_K)
+    if p > K.p:  # shock: |du| = c (rho - rho_K)/sqrt(rho rho_K)
         return K.c * (rho - K.rho) / math.sqrt(rho * K.rho)
-    return K.c * math.log(rho / K.rho)          # rarefaction: invariant u +- c ln rho
+    return K.c * math.log(rho / K.rho)  # rarefaction: invariant u +- c ln rho
 
 
 def wave_slope(p, K: MaterialState):
     """d f_K / dp: how strongly u* reacts to an error in p*."""
     rho = K.rho0 + K.Ca * p
     if p > K.p:
-        return K.c * K.Ca * (rho + K.rho) / (2 * math.sqrt(K.rho) * rho ** 1.5)
+        return K.c * K.Ca * (rho + K.rho) / (2 * math.sqrt(K.rho) * rho**1.5)
     return K.c * K.Ca / rho
 
 
 def brentq_star(L: MaterialState, R: MaterialState):
     lo = max(-L.rho0 / L.Ca, -R.rho0 / R.Ca) * (1 - 1e-12)
-    g = lambda p: wave_curve(p, L) + wave_curve(p, R) + R.u - L.u     # noqa: E731
+    g = lambda p: wave_curve(p, L) + wave_curve(p, R) + R.u - L.u  # noqa: E731
     hi = max(L.p, R.p, 0.0) + 1.0
     while g(hi) < 0:
         hi *= 4
@@ -58,15 +58,20 @@ def rh_residuals(up: MaterialState, rho_b, u_b, p_b, S):
     m_a, m_b = up.rho * (up.u - S), rho_b * (u_b - S)
     mass = abs(m_a - m_b) / (up.rho * (abs(up.u) + abs(S)) + rho_b * (abs(u_b) + abs(S)))
     mom_a, mom_b = m_a * up.u + up.p, m_b * u_b + p_b
-    scale = (up.rho * (abs(up.u) + abs(S)) * abs(up.u) + rho_b * (abs(u_b) + abs(S)) * abs(u_b)
-             + abs(up.p) + abs(p_b) + 1e-3 * rho_b / up.Ca)
+    scale = (
+        up.rho * (abs(up.u) + abs(S)) * abs(up.u)
+        + rho_b * (abs(u_b) + abs(S)) * abs(u_b)
+        + abs(up.p)
+        + abs(p_b)
+        + 1e-3 * rho_b / up.Ca
+    )
     return mass, abs(mom_a - mom_b) / scale
 
 
 # hard range of the study: density ratios to 1:1000, Ca 1e-4 .. 1e2
 rho0s = st.floats(1e-3, 1e3)
 cas = st.floats(1e-4, 1e2)
-compress = st.floats(0.5, 3.0)     # initial rho/rho0: tension (< 1) and pre-compression
+compress = st.floats(0.5, 3.0)  # initial rho/rho0: tension (< 1) and pre-compression
 
 
 def state(rho0, Ca, ratio, u_in_c):
@@ -94,7 +99,8 @@ def test_paper_impact_numbers():
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(rho0s, cas, compress, rho0s, cas, compress, st.floats(-3, 3), st.floats(-3, 3))
 def test_star_state_matches_independent_solve_and_jump_conditions(
-        r0L, caL, qL, r0R, caR, qR, uL, uR):
+    r0L, caL, qL, r0R, caR, qR, uL, uR
+):
     L, R = state(r0L, caL, qL, uL), state(r0R, caR, qR, uR)
     try:
         sol = riemann(L, R)
@@ -106,18 +112,31 @@ def test_star_state_matches_independent_solve_and_jump_conditions(
         return
     p_ref = brentq_star(L, R)
     # attainable accuracy: round-off of the pressures, momenta and of p = (rho - rho0)/Ca
-    p_scale = (abs(L.p) + abs(R.p) + abs(p_ref) + L.rho * L.c * abs(L.u) + R.rho * R.c * abs(R.u)
-               + 1e-3 * (L.rho / L.Ca + R.rho / R.Ca))
+    p_scale = (
+        abs(L.p)
+        + abs(R.p)
+        + abs(p_ref)
+        + L.rho * L.c * abs(L.u)
+        + R.rho * R.c * abs(R.u)
+        + 1e-3 * (L.rho / L.Ca + R.rho / R.Ca)
+    )
     assert abs(sol.p_star - p_ref) <= 1e-12 * p_scale
     # pressure and velocity continuous at the contact (u from either side's wave curve);
     # near vacuum u* is ill-conditioned: a round-off in p* moves it by f'(p*) eps p_scale
-    u_scale = (abs(L.u) + abs(R.u) + L.c + R.c
-               + 1e-3 * p_scale * (wave_slope(sol.p_star, L) + wave_slope(sol.p_star, R)))
+    u_scale = (
+        abs(L.u)
+        + abs(R.u)
+        + L.c
+        + R.c
+        + 1e-3 * p_scale * (wave_slope(sol.p_star, L) + wave_slope(sol.p_star, R))
+    )
     assert abs((L.u - wave_curve(sol.p_star, L)) - sol.u_star) <= 1e-12 * u_scale
     assert abs((R.u + wave_curve(sol.p_star, R)) - sol.u_star) <= 1e-12 * u_scale
     # each shock satisfies the Rankine-Hugoniot conditions at round-off
-    for K, wave, rho_star in ((L, sol.left_wave, sol.rho_star_left),
-                              (R, sol.right_wave, sol.rho_star_right)):
+    for K, wave, rho_star in (
+        (L, sol.left_wave, sol.rho_star_left),
+        (R, sol.right_wave, sol.rho_star_right),
+    ):
         assert rho_star == pytest.approx(K.rho0 + K.Ca * sol.p_star, rel=1e-14)
         if wave.kind == "shock":
             # u behind this shock from its own side (continuity is checked above)
@@ -125,7 +144,7 @@ def test_star_state_matches_independent_solve_and_jump_conditions(
             u_behind = K.u + sign * wave_curve(sol.p_star, K)
             mass, mom = rh_residuals(K, rho_star, u_behind, sol.p_star, wave.speed)
             assert mass < 1e-12 and mom < 1e-12
-            assert rho_star > K.rho                      # compressive: entropy condition
+            assert rho_star > K.rho  # compressive: entropy condition
             # the shock is faster than the sound speed ahead, slower than behind (Lax)
             sign = -1 if wave.family == "left" else 1
             assert sign * (wave.speed - K.u) >= K.c * (1 - 1e-12)
@@ -151,8 +170,14 @@ def test_mirror_symmetry(r0L, caL, qL, r0R, caR, qR, uL, uR):
             riemann(mL, mR)
         return
     b = riemann(mL, mR)
-    p_scale = (abs(a.p_star) + abs(L.p) + abs(R.p) + L.rho * L.c * abs(L.u)
-               + R.rho * R.c * abs(R.u) + 1e-3 * (L.rho / L.Ca + R.rho / R.Ca))
+    p_scale = (
+        abs(a.p_star)
+        + abs(L.p)
+        + abs(R.p)
+        + L.rho * L.c * abs(L.u)
+        + R.rho * R.c * abs(R.u)
+        + 1e-3 * (L.rho / L.Ca + R.rho / R.Ca)
+    )
     assert b.p_star == pytest.approx(a.p_star, abs=1e-12 * p_scale)
     assert b.u_star == pytest.approx(-a.u_star, abs=1e-12 * (abs(L.u) + abs(R.u) + L.c + R.c))
     assert b.rho_star_left == pytest.approx(a.rho_star_right, rel=1e-12)
@@ -162,8 +187,10 @@ def test_mirror_symmetry(r0L, caL, qL, r0R, caR, qR, uL, uR):
         assert b.right_wave.tail == pytest.approx(-a.left_wave.tail, rel=1e-11, abs=1e-11)
 
 
-@pytest.mark.parametrize("rho0, Ca, ratio, u", [(1.0, 1.0, 1.0, 0.0), (0.5, 0.25, 1.3, 0.7),
-                                                 (1e3, 1e-4, 0.9, -2.0), (1e-3, 1e2, 2.0, 5.0)])
+@pytest.mark.parametrize(
+    "rho0, Ca, ratio, u",
+    [(1.0, 1.0, 1.0, 0.0), (0.5, 0.25, 1.3, 0.7), (1e3, 1e-4, 0.9, -2.0), (1e-3, 1e2, 2.0, 5.0)],
+)
 def test_identical_states_give_no_waves(rho0, Ca, ratio, u):
     K = MaterialState(rho0, Ca, rho0 * ratio, u)
     sol = riemann(K, K)
@@ -177,7 +204,7 @@ def test_identical_states_give_no_waves(rho0, Ca, ratio, u):
 
 def test_rarefaction_against_closed_form():
     """Two blocks pulled apart at +-U: u* = 0, rho* = rho0 exp(-U/c), u = xi + c in the fan."""
-    rho0, Ca, U = 2.0, 0.25, 0.8          # c = 2
+    rho0, Ca, U = 2.0, 0.25, 0.8  # c = 2
     c = 2.0
     sol = riemann(MaterialState(rho0, Ca, rho0, -U), MaterialState(rho0, Ca, rho0, U))
     assert sol.left_wave.kind == sol.right_wave.kind == "rarefaction"
@@ -194,11 +221,11 @@ def test_rarefaction_against_closed_form():
     free = riemann(K, None)
     assert free.p_star == 0.0 and free.left_wave.kind == "rarefaction"
     assert free.u_star == pytest.approx(0.5 + math.log(1.64), rel=1e-15)
-    assert np.isnan(free.sample(np.array([free.u_star + 1.0]))["rho"][0])   # vacuum
+    assert np.isnan(free.sample(np.array([free.u_star + 1.0]))["rho"][0])  # vacuum
 
 
 def test_tensile_free_surface_recompresses_with_a_shock():
-    K = MaterialState.at_pressure(1.0, 1.0, -0.3, 0.0)     # under tension
+    K = MaterialState.at_pressure(1.0, 1.0, -0.3, 0.0)  # under tension
     sol = riemann(None, K)
     assert sol.right_wave.kind == "shock" and sol.p_star == 0.0
     mass, mom = rh_residuals(K, sol.rho_star_right, sol.u_star, 0.0, sol.right_wave.speed)
@@ -243,12 +270,18 @@ def initial_totals(scene):
     return mass, mom
 
 
-@pytest.mark.parametrize("name, overrides", [
-    ("zisis2013", {}), ("bilayer", {}), ("homogeneous", {}), ("gap", {}),
-    ("bilayer", {"materials.beta.rho0": 1000.0}),                        # 1:1000
-    ("bilayer", {"materials.beta.rho0": 0.001, "materials.beta.Ca": 100.0}),
-    ("zisis2013", {"layers.0.u": -1.0}),                                 # receding: tension
-])
+@pytest.mark.parametrize(
+    "name, overrides",
+    [
+        ("zisis2013", {}),
+        ("bilayer", {}),
+        ("homogeneous", {}),
+        ("gap", {}),
+        ("bilayer", {"materials.beta.rho0": 1000.0}),  # 1:1000
+        ("bilayer", {"materials.beta.rho0": 0.001, "materials.beta.Ca": 100.0}),
+        ("zisis2013", {"layers.0.u": -1.0}),  # receding: tension
+    ],
+)
 def test_chain_conserves_mass_and_momentum(name, overrides):
     scene = load_scene(name, overrides)
     pattern = wave_pattern(scene)
@@ -266,21 +299,36 @@ def test_chain_conserves_mass_and_momentum(name, overrides):
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.lists(st.tuples(st.floats(0.01, 100.0), st.floats(1e-2, 1e1),
-                          st.floats(0.1, 0.4), st.floats(-1.0, 1.0)), min_size=2, max_size=5))
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(0.01, 100.0), st.floats(1e-2, 1e1), st.floats(0.1, 0.4), st.floats(-1.0, 1.0)
+        ),
+        min_size=2,
+        max_size=5,
+    )
+)
 def test_chain_of_random_layers_conserves(layers):
     """Random stacks (density 1:1e4, Ca 1e-2..10, moving layers): the chain conserves mass
     and momentum at all times it claims."""
-    data = {"name": "random", "materials": {}, "layers": [], "n_per_length": 100,
-            "t_end": 1.0, "numerics": {"dt": None, "cfl": 0.1}}
+    data = {
+        "name": "random",
+        "materials": {},
+        "layers": [],
+        "n_per_length": 100,
+        "t_end": 1.0,
+        "numerics": {"dt": None, "cfl": 0.1},
+    }
     x = 0.0
     for k, (rho0, Ca, width, u) in enumerate(layers):
         width = round(width, 2)
         data["materials"][f"m{k}"] = {"rho0": rho0, "Ca": Ca}
-        data["layers"].append({"material": f"m{k}", "x": [round(x, 2), round(x + width, 2)],
-                               "u": u})
+        data["layers"].append(
+            {"material": f"m{k}", "x": [round(x, 2), round(x + width, 2)], "u": u}
+        )
         x += width
     from sphshock.scene import scene_from_dict
+
     scene = scene_from_dict(data)
     try:
         pattern = wave_pattern(scene)
@@ -311,8 +359,11 @@ def test_zisis2013_chain_times_and_states():
     # at t = 0.2: the beta plateau behind the transmitted shock has the same p and u as the
     # alpha plateau across the moving contact, with beta's own density
     beta = [pl for pl in pattern.plateaus(0.2) if pl.material == "beta" and pl.disturbed][0]
-    left = [pl for pl in pattern.plateaus(0.2) if pl.right_wave == "contact"
-            and pl.x_right == pytest.approx(beta.x_left)][0]
+    left = [
+        pl
+        for pl in pattern.plateaus(0.2)
+        if pl.right_wave == "contact" and pl.x_right == pytest.approx(beta.x_left)
+    ][0]
     assert (beta.p, beta.u) == pytest.approx((left.p, left.u), abs=1e-14)
     assert beta.rho == pytest.approx(0.5 + 0.25 * beta.p, rel=1e-14)
     with pytest.raises(ValueError, match="exact only until"):
@@ -321,7 +372,7 @@ def test_zisis2013_chain_times_and_states():
 
 def test_valid_until_of_the_builtin_scenes():
     S = riemann(MaterialState(1, 1, 1, 1), MaterialState(1, 1, 1, 0)).right_wave.speed
-    t_fan = 0.2 + 0.5 * 0.2 / S          # alpha|beta or alpha|vacuum reflection reaches x(t)
+    t_fan = 0.2 + 0.5 * 0.2 / S  # alpha|beta or alpha|vacuum reflection reaches x(t)
     assert wave_pattern("bilayer").valid_until == pytest.approx(t_fan, rel=1e-12)
     assert wave_pattern("gap").valid_until == pytest.approx(t_fan, rel=1e-12)
     hom = wave_pattern("homogeneous")
@@ -345,20 +396,26 @@ def test_chain_agrees_with_godunov_reference_zisis2013_t02():
     scene = load_scene("zisis2013")
     t = 0.2
     pattern = wave_pattern(scene)
-    fine, = reference_profiles(scene, [t], n_cells=8000)
-    coarse, = reference_profiles(scene, [t], n_cells=4000, convergence=False)
+    (fine,) = reference_profiles(scene, [t], n_cells=8000)
+    (coarse,) = reference_profiles(scene, [t], n_cells=4000, convergence=False)
     p_scale = pattern.impact_pressure
     assert fine.self_convergence["l1_rho"] < 3e-4
     worst = 0.0
     for pl in pattern.plateaus(t):
         w = pl.x_right - pl.x_left
-        inner = {id(ref): (ref.layer == pl.layer) & (ref.x > pl.x_left + 0.2 * w)
-                 & (ref.x < pl.x_right - 0.2 * w) for ref in (fine, coarse)}
+        inner = {
+            id(ref): (ref.layer == pl.layer)
+            & (ref.x > pl.x_left + 0.2 * w)
+            & (ref.x < pl.x_right - 0.2 * w)
+            for ref in (fine, coarse)
+        }
         assert inner[id(fine)].sum() >= 20
         for var, scale in (("rho", pl.rho), ("u", 1.0), ("p", p_scale)):
             exact = getattr(pl, var)
-            e_fine, e_coarse = (np.max(np.abs(getattr(ref, var)[inner[id(ref)]] - exact)) / scale
-                                for ref in (fine, coarse))
+            e_fine, e_coarse = (
+                np.max(np.abs(getattr(ref, var)[inner[id(ref)]] - exact)) / scale
+                for ref in (fine, coarse)
+            )
             assert e_fine <= 2 * abs(e_coarse - e_fine) + 1e-9, (pl, var, e_fine, e_coarse)
             worst = max(worst, e_fine)
     assert worst < fine.self_convergence["l1_p"]
@@ -378,7 +435,7 @@ def test_exact_solution_switches_to_the_reference():
     assert any(s["material"] == "gamma" for s in late.shocks)
     # the layer-aware sampler does not mix materials across the contact
     c = early.contacts[0]
-    s = early.sample(np.array([c["x"] + 1e-3]), np.array([0]))      # a gamma point pushed right
+    s = early.sample(np.array([c["x"] + 1e-3]), np.array([0]))  # a gamma point pushed right
     assert s["material"][0] == scene.material_names.index("gamma")
 
 
@@ -400,16 +457,24 @@ def test_gap_closure_chain_and_reference():
     contact. The chain and the reference (whose gap faces close when they meet) agree on
     the shocked plateaus, and the reference conserves momentum (p = 0 at every free face)."""
     from sphshock.scene import scene_from_dict
-    scene = scene_from_dict({
-        "name": "flyer", "n_per_length": 100, "t_end": 0.3,
-        "materials": {"a": {"rho0": 1.0, "Ca": 1.0}, "b": {"rho0": 2.0, "Ca": 0.5}},
-        "layers": [{"material": "a", "x": [0.0, 0.3], "u": 1.0},
-                   {"material": "b", "x": [0.4, 0.8]}]})
+
+    scene = scene_from_dict(
+        {
+            "name": "flyer",
+            "n_per_length": 100,
+            "t_end": 0.3,
+            "materials": {"a": {"rho0": 1.0, "Ca": 1.0}, "b": {"rho0": 2.0, "Ca": 0.5}},
+            "layers": [
+                {"material": "a", "x": [0.0, 0.3], "u": 1.0},
+                {"material": "b", "x": [0.4, 0.8]},
+            ],
+        }
+    )
     pattern = wave_pattern(scene)
     assert pattern.events[0]["t"] == pytest.approx(0.1, rel=1e-14)
     assert "free surface and free surface" in pattern.events[0]["what"]
     t = 0.2
-    ref, = reference_profiles(scene, [t], n_cells=4000)
+    (ref,) = reference_profiles(scene, [t], n_cells=4000)
     assert np.sum(ref.rho * (ref.x_right - ref.x_left) * ref.u) == pytest.approx(0.3, rel=1e-12)
     assert np.sum(ref.rho * (ref.x_right - ref.x_left)) == pytest.approx(0.3 + 0.8, rel=1e-12)
     shocked = [pl for pl in pattern.plateaus(t) if pl.disturbed]
@@ -424,8 +489,7 @@ def test_gap_closure_chain_and_reference():
 
 def test_cavitating_impact_is_an_error():
     """A projectile receding at 30 c would tear the contact apart: no silent answer."""
-    scene = load_scene("bilayer", {"layers.0.u": -30.0, "numerics.dt": None,
-                                   "numerics.cfl": 0.1})
+    scene = load_scene("bilayer", {"layers.0.u": -30.0, "numerics.dt": None, "numerics.cfl": 0.1})
     with pytest.raises(CavitationError, match="cavitation"):
         wave_pattern(scene)
     with pytest.raises(CavitationError):

@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sphshock.sph import allpairs
-from sphshock.sph import kernels
-from sphshock.sph.effects import EFFECTS, EffectsPlan
 from sphshock.scene import Numerics
+from sphshock.sph import allpairs, kernels
+from sphshock.sph.effects import EFFECTS, EffectsPlan
 from sphshock.sph.solver import evaluate_rates
 
 
@@ -23,14 +22,19 @@ def test_gaussian_integrates_to_one_and_peaks_at_one_over_h_sqrt_pi():
 def test_vectorised_exp_matches_libm_to_a_few_ulp_over_the_whole_range():
     """kernels.exp_neg replaces math.exp in the pair scan; the kernel needs exp(-q^2)
     for q^2 from 0 (r = 0) to far beyond the support (h_j >> h_i at a density jump)."""
-    q2 = np.concatenate([np.linspace(0.0, 40.0, 200001), np.geomspace(40.0, 690.0, 5001),
-                         [0.0, 1e-300, 5e-324, np.log(2.0) / 2, 16.0, 700.0]])
+    q2 = np.concatenate(
+        [
+            np.linspace(0.0, 40.0, 200001),
+            np.geomspace(40.0, 690.0, 5001),
+            [0.0, 1e-300, 5e-324, np.log(2.0) / 2, 16.0, 700.0],
+        ]
+    )
     out = np.empty_like(q2)
     kernels.exp_neg(q2, out, np.empty(q2.size, np.int64), q2.size)
     assert np.abs(out / np.exp(-q2) - 1.0).max() <= 4 * np.finfo(float).eps
     beyond = np.array([700.0, 800.0, 1e6, np.inf])
     kernels.exp_neg(beyond, out, np.empty(4, np.int64), 4)
-    assert np.all(out[:4] == out[0]) and 0.0 < out[0] < 1e-300     # W = 0 for the rates
+    assert np.all(out[:4] == out[0]) and 0.0 < out[0] < 1e-300  # W = 0 for the rates
 
 
 def test_truncation_at_kappa_4_drops_less_than_e_minus_16():
@@ -43,7 +47,7 @@ def random_state(n=60, seed=1, layered=False):
     """A random state; `layered`: three layers of materials instead of a random mix."""
     rng = np.random.default_rng(seed)
     x = np.sort(rng.uniform(0.0, 1.0, n))
-    x += np.arange(n) * 1e-3                       # keep particles apart
+    x += np.arange(n) * 1e-3  # keep particles apart
     materials = np.repeat([0, 1, 2], -(-n // 3))[:n] if layered else rng.integers(0, 3, n)
     rho0 = np.array([1.0, 0.5, 2.0])[materials]
     Ca = np.array([1.0, 0.25, 4.0])[materials]
@@ -54,21 +58,39 @@ def random_state(n=60, seed=1, layered=False):
 
 
 def plan(variable_h=True, viscosity=True, mass_flux=True, form="paper"):
-    return EffectsPlan(variable_h, viscosity, mass_flux, {e: "test" for e in EFFECTS},
-                       mass_flux_form=form)
+    return EffectsPlan(
+        variable_h, viscosity, mass_flux, {e: "test" for e in EFFECTS}, mass_flux_form=form
+    )
 
 
-@pytest.mark.parametrize("switches", [(True, True, True), (True, False, False),
-                                      (False, True, True), (False, False, True)])
+@pytest.mark.parametrize(
+    "switches",
+    [(True, True, True), (True, False, False), (False, True, True), (False, False, True)],
+)
 def test_numba_rates_equal_all_pairs_numpy(switches):
     x, u, rho, mass, rho0, Ca = random_state()
     numerics = Numerics(kappa=12.0, alpha_rho=0.4, alpha_u=1.0, beta=2.0, eta=1.2)
     h_fixed = 1.2 * mass / rho0
-    drho, du, omega = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan(*switches),
-                                     h=None if switches[0] else h_fixed)
+    drho, du, omega = evaluate_rates(
+        x, u, rho, mass, rho0, Ca, numerics, plan(*switches), h=None if switches[0] else h_fixed
+    )
     ref_drho, ref_du, ref_omega, _ = allpairs.rates(
-        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.4,
-        variable_h=switches[0], viscosity=switches[1], mass_flux=switches[2], h=h_fixed)
+        x,
+        u,
+        rho,
+        mass,
+        rho0,
+        Ca,
+        eta=1.2,
+        kappa=12.0,
+        alpha_u=1.0,
+        beta=2.0,
+        alpha_rho=0.4,
+        variable_h=switches[0],
+        viscosity=switches[1],
+        mass_flux=switches[2],
+        h=h_fixed,
+    )
     scale_rho, scale_u = np.abs(ref_drho).max(), np.abs(ref_du).max()
     assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, np.abs(drho - ref_drho).max()
     assert np.abs(du - ref_du).max() <= 1e-12 * scale_u, np.abs(du - ref_du).max()
@@ -83,16 +105,50 @@ def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
     x, u, rho, mass, rho0, Ca = random_state(n=90, seed=3, layered=True)
     numerics = Numerics(kappa=12.0, alpha_rho=0.7, alpha_u=1.0, beta=2.0, eta=1.2)
     h_fixed = 1.2 * mass / rho0
-    drho, du, _ = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics,
-                                 plan(variable_h, True, True, form),
-                                 h=None if variable_h else h_fixed)
+    drho, du, _ = evaluate_rates(
+        x,
+        u,
+        rho,
+        mass,
+        rho0,
+        Ca,
+        numerics,
+        plan(variable_h, True, True, form),
+        h=None if variable_h else h_fixed,
+    )
     ref_drho, ref_du, _, _ = allpairs.rates(
-        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.7,
-        variable_h=variable_h, h=h_fixed, mass_flux_form=form)
+        x,
+        u,
+        rho,
+        mass,
+        rho0,
+        Ca,
+        eta=1.2,
+        kappa=12.0,
+        alpha_u=1.0,
+        beta=2.0,
+        alpha_rho=0.7,
+        variable_h=variable_h,
+        h=h_fixed,
+        mass_flux_form=form,
+    )
     without, _, _, _ = allpairs.rates(
-        x, u, rho, mass, rho0, Ca, eta=1.2, kappa=12.0, alpha_u=1.0, beta=2.0, alpha_rho=0.7,
-        variable_h=variable_h, h=h_fixed, mass_flux=False)
-    assert np.abs(ref_drho - without).max() > 1e-3 * np.abs(ref_drho).max()   # the term acts
+        x,
+        u,
+        rho,
+        mass,
+        rho0,
+        Ca,
+        eta=1.2,
+        kappa=12.0,
+        alpha_u=1.0,
+        beta=2.0,
+        alpha_rho=0.7,
+        variable_h=variable_h,
+        h=h_fixed,
+        mass_flux=False,
+    )
+    assert np.abs(ref_drho - without).max() > 1e-3 * np.abs(ref_drho).max()  # the term acts
     assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()
     assert np.abs(du - ref_du).max() <= 1e-12 * np.abs(ref_du).max()
 
@@ -108,15 +164,16 @@ def test_uniform_state_at_rest_does_not_move():
     x = np.arange(n) / n
     rho0 = np.ones(n)
     mass = rho0 / n
-    drho, du, omega = evaluate_rates(x, np.zeros(n), rho0.copy(), mass, rho0, np.ones(n),
-                                     Numerics(), plan())
+    drho, du, omega = evaluate_rates(
+        x, np.zeros(n), rho0.copy(), mass, rho0, np.ones(n), Numerics(), plan()
+    )
     assert np.all(drho == 0) and np.all(du == 0)
     interior = slice(20, -20)
     # Omega - 1 = -(h/rho) sum_j m_j dW/dh is the h-derivative of the lattice sum of W, which
     # differs from 1 only by aliasing, ~2 exp(-pi^2 eta^2) (Poisson summation): with
     # eta = 1.2 that gives Omega - 1 = -4 pi^2 eta^2 exp(-pi^2 eta^2) = -3.9e-5.
     eta = 1.2
-    expected = 1 - 4 * np.pi ** 2 * eta ** 2 * np.exp(-np.pi ** 2 * eta ** 2)
+    expected = 1 - 4 * np.pi**2 * eta**2 * np.exp(-(np.pi**2) * eta**2)
     assert np.allclose(omega[interior], expected, rtol=1e-6)
 
 
@@ -133,10 +190,11 @@ def test_omega_from_volumes_equals_all_pairs_and_eq_12_in_a_uniform_material():
     x, u, rho, mass, rho0, Ca = random_state(n=90, seed=5, layered=True)
     numerics = Numerics(kappa=12.0, alpha_rho=0.4, omega="volume")
     drho, du, omega = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan())
-    ref_drho, ref_du, ref_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=12.0,
-                                                    alpha_rho=0.4, omega_form="volume")
+    ref_drho, ref_du, ref_omega, _ = allpairs.rates(
+        x, u, rho, mass, rho0, Ca, kappa=12.0, alpha_rho=0.4, omega_form="volume"
+    )
     _, _, mass_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=12.0, alpha_rho=0.4)
-    assert np.abs(omega - mass_omega).max() > 1e-3                  # the two forms differ here
+    assert np.abs(omega - mass_omega).max() > 1e-3  # the two forms differ here
     assert np.allclose(omega, ref_omega, rtol=1e-12, atol=0)
     assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()
     assert np.abs(du - ref_du).max() <= 1e-12 * np.abs(ref_du).max()
@@ -144,7 +202,8 @@ def test_omega_from_volumes_equals_all_pairs_and_eq_12_in_a_uniform_material():
     n = 80
     x, rho = np.arange(n) / 100.0, np.full(n, 1.3)
     mass, rho0, Ca = np.full(n, 1.3 / 100.0), np.ones(n), np.ones(n)
-    _, _, by_volume = evaluate_rates(x, np.zeros(n), rho, mass, rho0, Ca,
-                                     Numerics(omega="volume"), plan())
+    _, _, by_volume = evaluate_rates(
+        x, np.zeros(n), rho, mass, rho0, Ca, Numerics(omega="volume"), plan()
+    )
     _, _, by_mass = evaluate_rates(x, np.zeros(n), rho, mass, rho0, Ca, Numerics(), plan())
     assert np.allclose(by_volume, by_mass, rtol=1e-14, atol=0)

@@ -16,14 +16,18 @@ from sphshock import sources
 
 PACKAGE = Path(sources.__file__).resolve().parent
 LAYERS = {
-    "sphshock": 0, "sphshock.scene": 0, "sphshock.eos": 0, "sphshock.io": 0,
+    "sphshock": 0,
+    "sphshock.scene": 0,
+    "sphshock.eos": 0,
+    "sphshock.io": 0,
     "sphshock.sources": 0,
     "sphshock.exact": 1,
     "sphshock.sph": 2,
     "sphshock.analysis": 3,
     "sphshock.studies": 4,
     "sphshock.figures": 5,
-    "sphshock.cli": 6, "sphshock.__main__": 6,
+    "sphshock.cli": 6,
+    "sphshock.__main__": 6,
 }
 
 
@@ -52,14 +56,17 @@ def package_imports(path: Path) -> list[tuple[int, str]]:
             found += [(node.lineno, a.name) for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
-                anchor = package.split(".")[:len(package.split(".")) - node.level + 1]
+                anchor = package.split(".")[: len(package.split(".")) - node.level + 1]
                 base = ".".join(anchor + ([node.module] if node.module else []))
             else:
                 base = node.module or ""
             found.append((node.lineno, base))
             # `from sphshock.figures import summary` imports the module figures.summary
-            found += [(node.lineno, f"{base}.{a.name}") for a in node.names
-                      if sources.module_file(f"{base}.{a.name}") is not None]
+            found += [
+                (node.lineno, f"{base}.{a.name}")
+                for a in node.names
+                if sources.module_file(f"{base}.{a.name}") is not None
+            ]
     return [(line, m) for line, m in found if m == "sphshock" or m.startswith("sphshock.")]
 
 
@@ -75,8 +82,11 @@ def test_every_module_has_a_layer():
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_imports_run_downwards(path):
     me = module_name(path)
-    upward = [f"line {line}: {me} (layer {layer(me)}) imports {target} (layer {layer(target)})"
-              for line, target in package_imports(path) if layer(target) > layer(me)]
+    upward = [
+        f"line {line}: {me} (layer {layer(me)}) imports {target} (layer {layer(target)})"
+        for line, target in package_imports(path)
+        if layer(target) > layer(me)
+    ]
     assert not upward, "; ".join(upward)
 
 
@@ -85,8 +95,10 @@ def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
     figures, as a module-level and as a function-level import)."""
     fake = PACKAGE / "sph" / "solver.py"
     text = fake.read_text()
-    for line in ("from sphshock.figures.style import pyplot\n",
-                 "def f():\n    from ..figures import style\n"):
+    for line in (
+        "from sphshock.figures.style import pyplot\n",
+        "def f():\n    from ..figures import style\n",
+    ):
         monkeypatch.setattr(Path, "read_text", lambda self, *a, _t=text + line, **k: _t)
         targets = [t for _, t in package_imports(fake)]
         assert any(layer(t) > layer("sphshock.sph.solver") for t in targets), line

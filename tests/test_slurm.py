@@ -36,7 +36,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from test_workflow import workflow_copy
 
 from sphshock.studies.summary import summary_differences
@@ -45,34 +44,57 @@ ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "scripts" / "slurm" / "start_cluster.sh"
 STOP = ROOT / "scripts" / "slurm" / "stop_cluster.sh"
 STATE = Path(os.environ.get("SPHSHOCK_SLURM_STATE", "/var/lib/sphshock-slurm"))
-LOCK = Path("/var/lock/sphshock-slurm-test.lock")     # one SLURM test at a time per machine
+LOCK = Path("/var/lock/sphshock-slurm-test.lock")  # one SLURM test at a time per machine
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
-                                              os.environ.get("PATH", "")])}
+ENV = {
+    **os.environ,
+    "PATH": os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]),
+}
 # The SLURM runs get a PATH without this Python's bin/ (where `sphshock` and `snakemake`
 # live): their jobs find them only because the workflow puts the bin/ of the Python that
 # runs Snakemake first on PATH (workflow/rules/common.smk) and sbatch --export=ALL hands
 # that PATH on to every job.
 _BIN = Path(sys.executable).parent
-SLURM_ENV = {**os.environ, "PATH": os.pathsep.join(
-    [p for p in os.environ.get("PATH", "").split(os.pathsep)
-     if p and Path(p) != _BIN and Path(p).resolve() != _BIN.resolve()] + [os.defpath])}
+SLURM_ENV = {
+    **os.environ,
+    "PATH": os.pathsep.join(
+        [
+            p
+            for p in os.environ.get("PATH", "").split(os.pathsep)
+            if p and Path(p) != _BIN and Path(p).resolve() != _BIN.resolve()
+        ]
+        + [os.defpath]
+    ),
+}
 PROFILE = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
 # the test cluster's partition is the profile's (the plugin takes the default one if unset)
 PARTITION = str(PROFILE.get("default-resources", {}).get("slurm_partition", "normal"))
 
 # Four cases on top of config/test.yaml: two layouts x two alpha_rho, at n_l = 100.
-SWEEP = {"grids": [
-    {"name": "slurm", "layout": ["sandwich", "stack"], "Ca_ratio": [0.25],
-     "alpha_rho": [0.0, 0.4], "n_per_length": [100]},
-]}
+SWEEP = {
+    "grids": [
+        {
+            "name": "slurm",
+            "layout": ["sandwich", "stack"],
+            "Ca_ratio": [0.25],
+            "alpha_rho": [0.0, 0.4],
+            "n_per_length": [100],
+        },
+    ]
+}
 CONFIG = ["--configfile", "config/test.yaml", "slurm_sweep.yaml"]
 TARGET = "results/summary.nc"
 # SLURM-specific options of a run on this cluster: squeue as status command (no accounting),
 # a first status check after 2 s instead of 40 s, and the job logs kept for the checks.
-SLURM_OPTIONS = ["--workflow-profile", "profiles/slurm", "--slurm-status-command", "squeue",
-                 "--slurm-init-seconds-before-status-checks", "2",
-                 "--slurm-keep-successful-logs"]
+SLURM_OPTIONS = [
+    "--workflow-profile",
+    "profiles/slurm",
+    "--slurm-status-command",
+    "squeue",
+    "--slurm-init-seconds-before-status-checks",
+    "2",
+    "--slurm-keep-successful-logs",
+]
 # The README's recipe for many short cases (here 2 per job), on the sandwich layout's cases.
 GROUPING = ["--groups", "simulate=sims", "--group-components", "sims=2", "--cores", "1"]
 GROUPED_TARGET = "results/summary/layout~sandwich.nc"
@@ -88,8 +110,7 @@ def sweep_workflow(where: Path) -> Path:
 
 def run(cmd, cwd=None, timeout=RUN_TIMEOUT + 30):
     start = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True,
-                          timeout=timeout)
+    proc = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True, timeout=timeout)
     return proc.returncode, proc.stdout + proc.stderr, time.perf_counter() - start
 
 
@@ -102,8 +123,13 @@ class Snakemake:
         self.start = time.perf_counter()
         with open(self.log, "w") as out:
             self.proc = subprocess.Popen(
-                ["timeout", "-k", "10", str(RUN_TIMEOUT), *SNAKEMAKE, *args], cwd=workdir,
-                env=env, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+                ["timeout", "-k", "10", str(RUN_TIMEOUT), *SNAKEMAKE, *args],
+                cwd=workdir,
+                env=env,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+            )
         self.end = None
         threading.Thread(target=self._watch, daemon=True).start()
 
@@ -122,8 +148,10 @@ class Snakemake:
         seconds = (self.end or time.perf_counter()) - self.start
         output = self.log.read_text()
         if code != 0:
-            raise AssertionError(f"snakemake {' '.join(self.args)} failed ({code}) after "
-                                 f"{seconds:.0f} s:\n{output[-6000:]}\n{cluster_report()}")
+            raise AssertionError(
+                f"snakemake {' '.join(self.args)} failed ({code}) after "
+                f"{seconds:.0f} s:\n{output[-6000:]}\n{cluster_report()}"
+            )
         return output, seconds
 
 
@@ -148,8 +176,17 @@ def run_id(output: str) -> str:
 def slurm_jobs(name: str) -> list[dict]:
     """The SLURM jobs of one Snakemake run (the plugin names every job by the run's ID)."""
     fields = ("id", "state", "comment", "partition", "cpus", "memory", "time_limit", "node")
-    code, output, _ = run(["squeue", "--states=all", "--noheader", "--name", name,
-                           "--format=%i|%T|%k|%P|%C|%m|%l|%N"], timeout=30)
+    code, output, _ = run(
+        [
+            "squeue",
+            "--states=all",
+            "--noheader",
+            "--name",
+            name,
+            "--format=%i|%T|%k|%P|%C|%m|%l|%N",
+        ],
+        timeout=30,
+    )
     assert code == 0, output
     jobs = [dict(zip(fields, line.split("|"))) for line in output.splitlines() if line.strip()]
     print(f"SLURM jobs of run {name}:")
@@ -184,6 +221,7 @@ def assert_same_results(slurm: xr.Dataset, local: xr.Dataset):
 
 # --- the cluster ---------------------------------------------------------------------------
 
+
 def _pid_alive(name: str) -> bool:
     try:
         pid = int((STATE / f"{name}.pid").read_text().strip())
@@ -198,8 +236,10 @@ def cluster():
     if os.environ.get("SPHSHOCK_SKIP_SLURM") == "1":
         pytest.skip("SPHSHOCK_SKIP_SLURM=1")
     if not sys.platform.startswith("linux") or os.geteuid() != 0:
-        pytest.skip("the SLURM test needs root on Linux: it installs and starts slurmctld, "
-                    "slurmd and munged (scripts/slurm/start_cluster.sh)")
+        pytest.skip(
+            "the SLURM test needs root on Linux: it installs and starts slurmctld, "
+            "slurmd and munged (scripts/slurm/start_cluster.sh)"
+        )
     if not (shutil.which("apt-get") and shutil.which("dpkg-query")):
         pytest.skip("the SLURM test needs apt-get and dpkg (Debian 12's SLURM packages)")
     if not shutil.which("timeout"):
@@ -219,21 +259,24 @@ def cluster():
         env = {**ENV, "SPHSHOCK_SLURM_STATE": str(STATE), "SPHSHOCK_SLURM_PARTITION": PARTITION}
         try:
             start = time.perf_counter()
-            proc = subprocess.run(["bash", str(START)], env=env, capture_output=True,
-                                  text=True, timeout=600)
+            proc = subprocess.run(
+                ["bash", str(START)], env=env, capture_output=True, text=True, timeout=600
+            )
             output = proc.stdout + proc.stderr
             print(output)
             print(f"start_cluster.sh: {time.perf_counter() - start:.1f} s")
             if proc.returncode == 2:
-                pytest.skip("this machine cannot host the test cluster: "
-                            + output.strip().splitlines()[-1])
+                pytest.skip(
+                    "this machine cannot host the test cluster: " + output.strip().splitlines()[-1]
+                )
             assert proc.returncode == 0, f"start_cluster.sh failed:\n{output}"
             node = re.search(r"node (\S+) is", output).group(1)
             yield node
         finally:
             if not ran_before:
-                proc = subprocess.run(["bash", str(STOP)], env=env, capture_output=True,
-                                      text=True, timeout=120)
+                proc = subprocess.run(
+                    ["bash", str(STOP)], env=env, capture_output=True, text=True, timeout=120
+                )
                 print(proc.stdout + proc.stderr)
                 assert proc.returncode == 0, f"stop_cluster.sh failed:\n{proc.stderr}"
                 for name in ("slurmctld", "slurmd"):
@@ -248,12 +291,15 @@ def sweeps(cluster, tmp_path_factory):
     sandwich layout's cases through SLURM grouped by the README's recipe, and the sweep
     locally (-j2), which fills the time the SLURM runs wait for the queue. Whichever
     compiles the Numba kernels first, the others load them (a file lock)."""
-    works = {name: sweep_workflow(tmp_path_factory.mktemp(name) / "wf")
-             for name in ("slurm", "grouped", "local")}
+    works = {
+        name: sweep_workflow(tmp_path_factory.mktemp(name) / "wf")
+        for name in ("slurm", "grouped", "local")
+    }
     runs = {
         "slurm": Snakemake(works["slurm"], TARGET, *SLURM_OPTIONS, *CONFIG, env=SLURM_ENV),
-        "grouped": Snakemake(works["grouped"], GROUPED_TARGET, *SLURM_OPTIONS, *GROUPING,
-                             *CONFIG, env=SLURM_ENV),
+        "grouped": Snakemake(
+            works["grouped"], GROUPED_TARGET, *SLURM_OPTIONS, *GROUPING, *CONFIG, env=SLURM_ENV
+        ),
         "local": Snakemake(works["local"], TARGET, "-j2", *CONFIG),
     }
     outputs, failures = {}, []
@@ -264,14 +310,22 @@ def sweeps(cluster, tmp_path_factory):
         except AssertionError as err:
             failures.append(f"{name}: {err}")
     assert not failures, "\n".join(failures)
-    return {"works": works, "outputs": outputs,
-            "jobs": {name: slurm_jobs(run_id(outputs[name])) for name in ("slurm", "grouped")}}
+    return {
+        "works": works,
+        "outputs": outputs,
+        "jobs": {name: slurm_jobs(run_id(outputs[name])) for name in ("slurm", "grouped")},
+    }
 
 
 # --- the tests -------------------------------------------------------------------------------
 
+
 def test_every_case_ran_as_its_own_slurm_job(cluster, sweeps):
-    work, output, jobs = sweeps["works"]["slurm"], sweeps["outputs"]["slurm"], sweeps["jobs"]["slurm"]
+    work, output, jobs = (
+        sweeps["works"]["slurm"],
+        sweeps["outputs"]["slurm"],
+        sweeps["jobs"]["slurm"],
+    )
     runs = case_runs(work)
     n_cases = int(summary(work).attrs["n_cases"])
     assert len(runs) == n_cases >= 4, sorted(runs)
@@ -323,8 +377,11 @@ def test_grouping_puts_several_cases_into_one_job(cluster, sweeps):
     assert len(grouped) == 1 and len(jobs) == 2, jobs
     job = grouped[0]
     assert job["cpus"] == "1", job
-    single = {j["time_limit"] for j in sweeps["jobs"]["slurm"]
-              if j["comment"].startswith("rule_simulate_wildcards_sandwich_")}
+    single = {
+        j["time_limit"]
+        for j in sweeps["jobs"]["slurm"]
+        if j["comment"].startswith("rule_simulate_wildcards_sandwich_")
+    }
     assert len(single) == 1, single
     assert minutes(job["time_limit"]) == 2 * minutes(single.pop()), job
     logs = list((work / ".snakemake" / "slurm_logs").glob(f"group_*/**/{job['id']}.log"))
@@ -332,8 +389,9 @@ def test_grouping_puts_several_cases_into_one_job(cluster, sweeps):
     text = logs[0].read_text()
     for path in runs.values():
         assert f"output: {path.relative_to(work)}" in text, (path, text[-3000:])
-    compared = assert_same_results(summary(work, GROUPED_TARGET),
-                                   summary(sweeps["works"]["local"], GROUPED_TARGET))
+    compared = assert_same_results(
+        summary(work, GROUPED_TARGET), summary(sweeps["works"]["local"], GROUPED_TARGET)
+    )
     assert "rho_mean_rel_error" in compared, compared
 
 

@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
-
-from sphshock.sph.effects import plan_effects
-from sphshock.scene import load_scene
-from sphshock.sph.solver import make_particles, run
-
 from conftest import cached_run
+
+from sphshock.scene import load_scene
+from sphshock.sph.effects import plan_effects
+from sphshock.sph.solver import make_particles, run
 
 
 def state_at(result, t):
@@ -80,7 +79,7 @@ def test_evolved_density_matches_the_spacing_only_with_the_omega_of_13(paper_run
 
 def test_mass_flux_removes_interface_oscillations(paper_runs):
     """Spread of p at the alpha|beta interface (t = 0.2) and of rho at gamma|alpha (t = 0.1)."""
-    near_alpha_beta = slice(280 - 5, 280 + 5)       # particles within 5 of the interface
+    near_alpha_beta = slice(280 - 5, 280 + 5)  # particles within 5 of the interface
     near_gamma_alpha = slice(200 - 5, 200 + 5)
     p_spread = {a: contact_spread(r, 0.2, near_alpha_beta, "p") for a, r in paper_runs.items()}
     rho_spread = {a: contact_spread(r, 0.1, near_gamma_alpha, "rho") for a, r in paper_runs.items()}
@@ -90,26 +89,44 @@ def test_mass_flux_removes_interface_oscillations(paper_runs):
 
 
 def symmetric_collision():
-    return load_scene("homogeneous", [
-        "layers.0.x=[0.0, 0.5]", "layers.0.u=1.0", "layers.1.x=[0.5, 1.0]", "layers.1.u=-1.0",
-        "t_end=0.1", "output_times=[0.05, 0.1]", "n_per_length=200"])
+    return load_scene(
+        "homogeneous",
+        [
+            "layers.0.x=[0.0, 0.5]",
+            "layers.0.u=1.0",
+            "layers.1.x=[0.5, 1.0]",
+            "layers.1.u=-1.0",
+            "t_end=0.1",
+            "output_times=[0.05, 0.1]",
+            "n_per_length=200",
+        ],
+    )
 
 
 def test_mirror_symmetry_of_a_symmetric_impact():
     result = run(symmetric_collision(), progress=False)
     state = state_at(result, 0.1)
-    centre = 0.5 * (1.0 - 1 / 200)                   # particles sit at i/200, i = 0..199
+    centre = 0.5 * (1.0 - 1 / 200)  # particles sit at i/200, i = 0..199
     assert np.allclose(state["x"] - centre, -(state["x"][::-1] - centre), atol=1e-12)
     assert np.allclose(state["u"], -state["u"][::-1], atol=1e-11)
     assert np.allclose(state["rho"], state["rho"][::-1], rtol=1e-11)
-    assert state["rho"].max() > 1.5                  # there was a real collision
+    assert state["rho"].max() > 1.5  # there was a real collision
 
 
 def test_galilean_invariance():
     base = symmetric_collision()
-    shifted = load_scene("homogeneous", [
-        "layers.0.x=[0.0, 0.5]", "layers.0.u=1.75", "layers.1.x=[0.5, 1.0]", "layers.1.u=-0.25",
-        "t_end=0.1", "output_times=[0.05, 0.1]", "n_per_length=200"])
+    shifted = load_scene(
+        "homogeneous",
+        [
+            "layers.0.x=[0.0, 0.5]",
+            "layers.0.u=1.75",
+            "layers.1.x=[0.5, 1.0]",
+            "layers.1.u=-0.25",
+            "t_end=0.1",
+            "output_times=[0.05, 0.1]",
+            "n_per_length=200",
+        ],
+    )
     a = state_at(run(base, progress=False), 0.1)
     b = state_at(run(shifted, progress=False), 0.1)
     assert np.allclose(b["x"] - 0.75 * 0.1, a["x"], atol=1e-11)
@@ -125,13 +142,21 @@ def test_time_step_above_the_limit_forced_past_validation_stops_clearly():
     failure = result.failure
     assert "unstable at t =" in failure["message"] and "particle" in failure["message"]
     assert failure["step"] > 0 and 0 <= failure["particle"] < result.particles.count
-    assert result.times and result.times[-1] < failure["time"]   # outputs before are kept
+    assert result.times and result.times[-1] < failure["time"]  # outputs before are kept
     assert all(np.isfinite(s["rho"]).all() for s in result.states)
 
 
 def test_output_times_are_hit_exactly_with_a_cfl_time_step():
-    scene = load_scene("homogeneous", ["numerics.dt=null", "numerics.cfl=0.3", "t_end=0.05",
-                                       "output_times=[0.0123, 0.05]", "n_per_length=100"])
+    scene = load_scene(
+        "homogeneous",
+        [
+            "numerics.dt=null",
+            "numerics.cfl=0.3",
+            "t_end=0.05",
+            "output_times=[0.0123, 0.05]",
+            "n_per_length=100",
+        ],
+    )
     result = run(scene, progress=False)
     assert result.times == [0.0, 0.0123, 0.05]
     assert result.completed
@@ -145,9 +170,16 @@ def first_plateau_means(result, t=0.1, margin_h=4.0):
     shock, less margin_h smoothing lengths at each end (SPEC.md, "Plateau error").
     """
     from sphshock.exact.solution import exact_solution
+
     solution = exact_solution(result.scene, t)
-    shocked = [pl for pl in solution.plateaus if pl.kind == "plateau" and pl.disturbed
-               and pl.material in ("gamma", "alpha") and pl.x_left < 0.6]
+    shocked = [
+        pl
+        for pl in solution.plateaus
+        if pl.kind == "plateau"
+        and pl.disturbed
+        and pl.material in ("gamma", "alpha")
+        and pl.x_left < 0.6
+    ]
     assert {pl.right_wave for pl in shocked} == {"contact", "shock"}
     x_left, x_right = shocked[0].x_left, shocked[-1].x_right
     state = state_at(result, t)
@@ -170,7 +202,9 @@ def test_paper_first_plateau_at_t_0_1(paper_runs):
     for alpha, (rho_tol, p_tol) in {0.0: (0.003, 0.0065), 0.4: (0.015, 0.03)}.items():
         rho, p, exact = first_plateau_means(paper_runs[alpha])
         assert round(exact.rho, 3) == 1.640 and round(exact.p, 3) == 0.640
-        print(f"alpha_rho = {alpha}: plateau rho = {rho:.4f} ({rho / 1.640 - 1:+.2%}), "
-              f"p = {p:.4f} ({p / 0.640 - 1:+.2%})")
+        print(
+            f"alpha_rho = {alpha}: plateau rho = {rho:.4f} ({rho / 1.640 - 1:+.2%}), "
+            f"p = {p:.4f} ({p / 0.640 - 1:+.2%})"
+        )
         assert abs(rho / 1.640 - 1) <= rho_tol
         assert abs(p / 0.640 - 1) <= p_tol

@@ -11,10 +11,10 @@ import pytest
 import xarray as xr
 import yaml
 
-from sphshock.studies import grid as st
-from sphshock.studies.config import StudyError
-from sphshock.studies import summary as sm
 from sphshock.scene import load_scene
+from sphshock.studies import grid as st
+from sphshock.studies import summary as sm
+from sphshock.studies.config import StudyError
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -24,8 +24,9 @@ def expected_cases(config) -> set:
     """The union of the grids, computed here independently of sphshock.study."""
     out = set()
     for grid in config["grids"]:
-        for layout, n, ca, a in itertools.product(grid["layout"], grid["n_per_length"],
-                                                  grid["Ca_ratio"], grid["alpha_rho"]):
+        for layout, n, ca, a in itertools.product(
+            grid["layout"], grid["n_per_length"], grid["Ca_ratio"], grid["alpha_rho"]
+        ):
             if "density_ratio" in grid:
                 zs = [float(f"{d / math.sqrt(ca):.12g}") for d in grid["density_ratio"]]
             else:
@@ -40,18 +41,31 @@ def study():
 
 
 def test_shipped_config_expands_to_the_union_of_its_grids(study):
-    got = {(c.layout, c.n_per_length, c.Ca_ratio, c.impedance_ratio, c.alpha_rho)
-           for c in study.cases}
+    got = {
+        (c.layout, c.n_per_length, c.Ca_ratio, c.impedance_ratio, c.alpha_rho) for c in study.cases
+    }
     assert got == expected_cases(CONFIG)
-    assert len(study.cases) == len(got)          # a case shared by two grids runs once
+    assert len(study.cases) == len(got)  # a case shared by two grids runs once
     axes = {axis: {getattr(c, axis) for c in study.cases} for axis in st.AXES}
     assert len(axes["alpha_rho"]) >= 5 and {0.0, 0.4} <= axes["alpha_rho"]
     assert len(axes["Ca_ratio"]) >= 4 and len(axes["layout"]) >= 4
 
 
-@pytest.mark.parametrize("value", [0.25, 1e-05, 1e-4, 100.0, 3, None, "off", [0.1, 0.2],
-                                   [{"material": "gamma", "x": [0.0, 0.5], "u": 1.0}],
-                                   {"a": 1.5e-7}])
+@pytest.mark.parametrize(
+    "value",
+    [
+        0.25,
+        1e-05,
+        1e-4,
+        100.0,
+        3,
+        None,
+        "off",
+        [0.1, 0.2],
+        [{"material": "gamma", "x": [0.0, 0.5], "u": 1.0}],
+        {"a": 1.5e-7},
+    ],
+)
 def test_override_values_read_back_as_written(value):
     assert yaml.safe_load(st.yaml_value(value)) == value
 
@@ -59,10 +73,20 @@ def test_override_values_read_back_as_written(value):
 def test_paths_name_their_parameters_and_read_back(study):
     for case in study.cases[:10] + study.cases[-10:]:
         assert st.parse_stem(case.run_path) == case.params()
-        assert study.case_from_wildcards(case.params() | {
-            a: st.format_value(getattr(case, a)) for a in st.AXES}) == case
-    wild = {"layout": "sandwich", "n_per_length": "200", "Ca_ratio": "0.25",
-            "impedance_ratio": "1.0", "mass_flux_form": "paper", "alpha_rho": "0.40"}
+        assert (
+            study.case_from_wildcards(
+                case.params() | {a: st.format_value(getattr(case, a)) for a in st.AXES}
+            )
+            == case
+        )
+    wild = {
+        "layout": "sandwich",
+        "n_per_length": "200",
+        "Ca_ratio": "0.25",
+        "impedance_ratio": "1.0",
+        "mass_flux_form": "paper",
+        "alpha_rho": "0.40",
+    }
     with pytest.raises(StudyError, match="alpha_rho~0.40: write the value as 0.4"):
         study.case_from_wildcards(wild)
     with pytest.raises(StudyError, match="mass_flux_form~riemann: unknown form"):
@@ -85,7 +109,7 @@ def test_paper_case_becomes_the_paper_scene(study):
     scene = study.scene(case)
     builtin = load_scene("zisis2013")
     assert scene.materials == builtin.materials and scene.layers == builtin.layers
-    assert scene.time_step() == pytest.approx(1e-4, rel=1e-12)   # cfl 0.1 reproduces dt
+    assert scene.time_step() == pytest.approx(1e-4, rel=1e-12)  # cfl 0.1 reproduces dt
     # the command-line form gives the same scene
     args = study.set_arguments(case)
     assert load_scene("zisis2013", args[1::2]) == scene
@@ -106,29 +130,58 @@ def test_stack_layout_alternates_materials_on_the_lattice(study):
 
 def test_density_ratio_list_becomes_impedance_ratios():
     config = copy.deepcopy(CONFIG)
-    config["grids"] = [{"name": "g", "layout": ["sandwich"], "Ca_ratio": [0.25, 0.01],
-                        "density_ratio": [0.5, 0.001], "alpha_rho": [0.4],
-                        "n_per_length": [200]}]
+    config["grids"] = [
+        {
+            "name": "g",
+            "layout": ["sandwich"],
+            "Ca_ratio": [0.25, 0.01],
+            "density_ratio": [0.5, 0.001],
+            "alpha_rho": [0.4],
+            "n_per_length": [200],
+        }
+    ]
     cases = st.Study(config, workdir=ROOT).cases
     assert {(c.Ca_ratio, c.impedance_ratio, c.density_ratio) for c in cases} == {
-        (0.25, 1.0, 0.5), (0.25, 0.002, 0.001), (0.01, 5.0, 0.5), (0.01, 0.01, 0.001)}
+        (0.25, 1.0, 0.5),
+        (0.25, 0.002, 0.001),
+        (0.01, 5.0, 0.5),
+        (0.01, 0.01, 0.001),
+    }
 
 
-@pytest.mark.parametrize("change, words", [
-    (lambda c: c["grids"][0]["layout"].append("nonesuch"),
-     ["grids[0] (dissipation).layout", "nonesuch"]),
-    (lambda c: c["layouts"].update(odd={"scene": "zisis2013",
-                                        "stack": {"layers": 7, "x": [0.5, 1.1]}}) or
-     c["grids"][0]["layout"].append("odd"),
-     ["layouts.odd", "lattice"]),
-    (lambda c: c["layouts"].update(plain={"scene": "homogeneous"}) or
-     c["grids"][0]["layout"].append("plain"),
-     ["layouts.plain", "beta"]),
-    (lambda c: c["grids"][1].update(density_ratio=[0.1]),
-     ["grids[1] (reflection)", "not both"]),
-    (lambda c: c["layouts"]["sandwich"].update(scene="no/such/file.yaml"),
-     ["layouts.sandwich.scene"]),
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        (
+            lambda c: c["grids"][0]["layout"].append("nonesuch"),
+            ["grids[0] (dissipation).layout", "nonesuch"],
+        ),
+        (
+            lambda c: (
+                c["layouts"].update(
+                    odd={"scene": "zisis2013", "stack": {"layers": 7, "x": [0.5, 1.1]}}
+                )
+                or c["grids"][0]["layout"].append("odd")
+            ),
+            ["layouts.odd", "lattice"],
+        ),
+        (
+            lambda c: (
+                c["layouts"].update(plain={"scene": "homogeneous"})
+                or c["grids"][0]["layout"].append("plain")
+            ),
+            ["layouts.plain", "beta"],
+        ),
+        (
+            lambda c: c["grids"][1].update(density_ratio=[0.1]),
+            ["grids[1] (reflection)", "not both"],
+        ),
+        (
+            lambda c: c["layouts"]["sandwich"].update(scene="no/such/file.yaml"),
+            ["layouts.sandwich.scene"],
+        ),
+    ],
+)
 def test_bad_study_is_refused_naming_the_key(change, words):
     config = copy.deepcopy(CONFIG)
     change(config)
@@ -147,22 +200,34 @@ def test_runtime_and_memory_requests_grow_with_the_work(study):
 
 # --- summary on fake runs and a fake error table -----------------------------------------
 
+
 def fake_run(path: Path, completed: bool, times=(0.0, 0.1, 0.2)) -> Path:
     times = np.array(times if completed else times[:2])
     n = 5
     ds = xr.Dataset(
-        {"x": (("time", "particle"), np.tile(np.arange(n) / n, (times.size, 1))),
-         "momentum_change_history": ("step", np.array([0.0, 1e-16, 2e-16])),
-         "time_history": ("step", np.array([0.05, 0.1, 0.15])),
-         "energy": ("time", np.linspace(1.0, 0.99, times.size)),
-         "energy_history": ("step", np.array([1.0, 0.995, 0.99]))},
+        {
+            "x": (("time", "particle"), np.tile(np.arange(n) / n, (times.size, 1))),
+            "momentum_change_history": ("step", np.array([0.0, 1e-16, 2e-16])),
+            "time_history": ("step", np.array([0.05, 0.1, 0.15])),
+            "energy": ("time", np.linspace(1.0, 0.99, times.size)),
+            "energy_history": ("step", np.array([1.0, 0.995, 0.99])),
+        },
         coords={"time": times, "particle": np.arange(n), "step": [50, 100, 150]},
-        attrs={"completed": int(completed), "status": "completed" if completed else "failed",
-               "failure_criterion": "" if completed else "density rho <= 0",
-               "failure_time": np.nan if completed else 0.15, "wall_seconds": 0.5,
-               "cpu_seconds": 0.5, "compile_seconds": 0.3, "peak_rss_mb": 200.0,
-               "particle_steps_per_second": 1e7, "n_particles": n, "n_steps": 100,
-               "dt": 1e-3})
+        attrs={
+            "completed": int(completed),
+            "status": "completed" if completed else "failed",
+            "failure_criterion": "" if completed else "density rho <= 0",
+            "failure_time": np.nan if completed else 0.15,
+            "wall_seconds": 0.5,
+            "cpu_seconds": 0.5,
+            "compile_seconds": 0.3,
+            "peak_rss_mb": 200.0,
+            "particle_steps_per_second": 1e7,
+            "n_particles": n,
+            "n_steps": 100,
+            "dt": 1e-3,
+        },
+    )
     path.parent.mkdir(parents=True, exist_ok=True)
     ds.to_netcdf(path, engine="netcdf4")
     return path
@@ -173,13 +238,22 @@ def fake_error_table(ds, margin_h=4.0):
     rows = []
     for t in ds["time"].values:
         for k, kind in enumerate(["plateau", "plateau", "interface"]):
-            rows.append({"time": t, "plateau": k, "kind": kind, "label": f"{kind} {k}",
-                         "n_particles": 10 + k, "headline": int(k == 1),
-                         "exact_rho": 1.64 if kind == "plateau" else np.nan,
-                         "rho_mean_rel_error": (0.01 * (k + 1) * (1 + t)
-                                                if kind == "plateau" else np.nan),
-                         "oscillation": 0.05 if kind == "interface" else np.nan,
-                         "flag": bool(k)})
+            rows.append(
+                {
+                    "time": t,
+                    "plateau": k,
+                    "kind": kind,
+                    "label": f"{kind} {k}",
+                    "n_particles": 10 + k,
+                    "headline": int(k == 1),
+                    "exact_rho": 1.64 if kind == "plateau" else np.nan,
+                    "rho_mean_rel_error": (
+                        0.01 * (k + 1) * (1 + t) if kind == "plateau" else np.nan
+                    ),
+                    "oscillation": 0.05 if kind == "interface" else np.nan,
+                    "flag": bool(k),
+                }
+            )
     frame = pd.DataFrame(rows)
     table = xr.Dataset.from_dataframe(frame.rename_axis("row"))
     for name in table.variables:
@@ -190,16 +264,23 @@ def fake_error_table(ds, margin_h=4.0):
 @pytest.fixture()
 def fake_cases(tmp_path):
     rows = []
-    for layout, ca, a, ok in [("sandwich", 0.25, 0.0, True), ("sandwich", 0.25, 0.4, True),
-                              ("sandwich", 4.0, 0.4, False), ("stack", 0.25, 0.4, True)]:
+    for layout, ca, a, ok in [
+        ("sandwich", 0.25, 0.0, True),
+        ("sandwich", 0.25, 0.4, True),
+        ("sandwich", 4.0, 0.4, False),
+        ("stack", 0.25, 0.4, True),
+    ]:
         case = st.Case(layout, 100, ca, 1.0, a)
         fake_run(tmp_path / case.run_path, ok)
         bench = tmp_path / case.benchmark_path
         bench.parent.mkdir(parents=True, exist_ok=True)
-        bench.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\t"
-                         "mean_load\tcpu_time\n2.10\t0:00:02\t230.5\t1\t1\t1\t0\t0\t90\t1.9\n")
-        rows.append({**case.params(), "run": str(tmp_path / case.run_path),
-                     "benchmark": str(bench)})
+        bench.write_text(
+            "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\t"
+            "mean_load\tcpu_time\n2.10\t0:00:02\t230.5\t1\t1\t1\t0\t0\t90\t1.9\n"
+        )
+        rows.append(
+            {**case.params(), "run": str(tmp_path / case.run_path), "benchmark": str(bench)}
+        )
     return pd.DataFrame(rows)
 
 
@@ -207,8 +288,13 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     ds, tidy = sm.build_summary(fake_cases, error_table=fake_error_table, log=lambda s: None)
     assert set(ds.dims) == {*st.AXES, "time", "plateau"}
     assert ds.sizes["layout"] == 2 and ds.sizes["alpha_rho"] == 2 and ds.sizes["Ca_ratio"] == 2
-    point = dict(layout="sandwich", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0,
-                 mass_flux_form="paper")
+    point = dict(
+        layout="sandwich",
+        n_per_length=100,
+        Ca_ratio=0.25,
+        impedance_ratio=1.0,
+        mass_flux_form="paper",
+    )
     # error measures keep alpha_rho (even where they do not vary with it); descriptions
     # of the exact solution and labels do not have it
     assert "alpha_rho" in ds["rho_mean_rel_error"].dims
@@ -216,8 +302,14 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     err = ds["rho_mean_rel_error"].sel({**point, "alpha_rho": 0.4, "time": 0.2, "plateau": 1})
     assert float(err) == pytest.approx(0.024)
     # the unstable case is recorded, with fewer output times
-    bad = ds.sel(layout="sandwich", n_per_length=100, Ca_ratio=4.0, impedance_ratio=1.0,
-                 mass_flux_form="paper", alpha_rho=0.4)
+    bad = ds.sel(
+        layout="sandwich",
+        n_per_length=100,
+        Ca_ratio=4.0,
+        impedance_ratio=1.0,
+        mass_flux_form="paper",
+        alpha_rho=0.4,
+    )
     assert int(bad["completed"]) == 0 and bad["failure_criterion"].item() == "density rho <= 0"
     assert np.isnan(bad["rho_mean_rel_error"].sel(time=0.2)).all()
     assert ds.attrs["n_cases"] == 4 and ds.attrs["n_unstable"] == 1
@@ -238,16 +330,19 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     with xr.open_dataset(tmp_path / "s.nc", engine="netcdf4") as back:
         back.load()
     physics = {k: v for k, v in point.items() if k != "mass_flux_form"}
-    assert "mass_flux_form" not in back["label"].dims       # the exact solution's, like alpha_rho
+    assert "mass_flux_form" not in back["label"].dims  # the exact solution's, like alpha_rho
     assert back["label"].sel({**physics, "time": 0.1, "plateau": 2}).item() == "interface 2"
     assert back["oscillation"].sel({**point, "alpha_rho": 0.0, "time": 0.1, "plateau": 2}) == 0.05
 
 
 def test_summaries_of_parts_merge_to_the_whole(fake_cases):
     whole, _ = sm.build_summary(fake_cases, error_table=fake_error_table, log=lambda s: None)
-    parts = [sm.build_summary(fake_cases[fake_cases.layout == name],
-                              error_table=fake_error_table, log=lambda s: None)[0]
-             for name in ("sandwich", "stack")]
+    parts = [
+        sm.build_summary(
+            fake_cases[fake_cases.layout == name], error_table=fake_error_table, log=lambda s: None
+        )[0]
+        for name in ("sandwich", "stack")
+    ]
     merged = sm.merge_summaries(parts)
     for name in ("completed", "rho_mean_rel_error", "job_wall_seconds", "exact_rho"):
         xr.testing.assert_allclose(merged[name].transpose(*whole[name].dims), whole[name])
@@ -259,14 +354,17 @@ def test_summary_without_error_module_keeps_cost_and_stability(fake_cases):
     # a run whose table cannot be computed (here: as if sphshock.errors were missing)
     def missing(ds, **kw):
         raise ImportError("sphshock.errors missing")
+
     ds, tidy = sm.build_summary(fake_cases, error_table=missing, log=lambda s: None)
     assert "time" not in ds.dims and ds.attrs["n_cases"] == 4
     assert set(np.unique(ds["errors_status"].values)) >= {"ImportError: sphshock.errors missing"}
 
 
 def test_table_frame_accepts_a_table_with_time_and_plateau_dimensions():
-    table = xr.Dataset({"rho_mean_rel_error": (("time", "plateau"), np.ones((2, 3)))},
-                       coords={"time": [0.1, 0.2], "plateau": [0, 1, 2]})
+    table = xr.Dataset(
+        {"rho_mean_rel_error": (("time", "plateau"), np.ones((2, 3)))},
+        coords={"time": [0.1, 0.2], "plateau": [0, 1, 2]},
+    )
     frame, keys, numeric, strings, _ = sm.table_frame(table)
     assert keys == ["time", "plateau"] and numeric == ["rho_mean_rel_error"] and not strings
     assert len(frame) == 6

@@ -10,12 +10,12 @@ diffuse across a contact in pressure equilibrium, and reach its stated plateau b
 
 import numpy as np
 import pytest
-
 from conftest import cached_run
-from sphshock.sph.effects import plan_effects
-from sphshock.scene import load_scene
-from sphshock.sph.solver import evaluate_rates, make_particles
 from test_solver import contact_spread, first_plateau_means
+
+from sphshock.scene import load_scene
+from sphshock.sph.effects import plan_effects
+from sphshock.sph.solver import evaluate_rates, make_particles
 
 FORMS = ["paper", "volume", "delta"]
 
@@ -40,8 +40,7 @@ def term_rates(scene_name, overrides, x, rho, form):
     particles = make_particles(scene)
     on = plan_effects(scene)
     off = plan_effects(load_scene(scene_name, ["effects.mass_flux=off", *overrides]))
-    args = (x, np.zeros_like(x), rho, particles.mass, particles.rho0, particles.Ca,
-            scene.numerics)
+    args = (x, np.zeros_like(x), rho, particles.mass, particles.rho0, particles.Ca, scene.numerics)
     with_term, _, _ = evaluate_rates(*args, on)
     without, _, _ = evaluate_rates(*args, off)
     return with_term - without, particles
@@ -51,10 +50,16 @@ def term_rates(scene_name, overrides, x, rho, form):
 def test_uniform_state_at_rest_is_left_alone(form):
     scene = load_scene("homogeneous", ["layers.0.u=0"])
     particles = make_particles(scene)
-    drho, du, _ = evaluate_rates(particles.x, particles.u, particles.rho, particles.mass,
-                                 particles.rho0, particles.Ca, scene.numerics,
-                                 plan_effects(load_scene("homogeneous", [
-                                     "layers.0.u=0", f"effects.mass_flux_form={form}"])))
+    drho, du, _ = evaluate_rates(
+        particles.x,
+        particles.u,
+        particles.rho,
+        particles.mass,
+        particles.rho0,
+        particles.Ca,
+        scene.numerics,
+        plan_effects(load_scene("homogeneous", ["layers.0.u=0", f"effects.mass_flux_form={form}"])),
+    )
     # zero up to the round-off of the lattice x_i = i / n_l in the spacing volumes
     assert np.abs(drho).max() <= 1e-10 and np.all(du == 0.0)
 
@@ -82,8 +87,11 @@ def test_no_diffusion_across_a_contact_in_pressure_equilibrium(form):
 # First-plateau bounds at n_l = 400, t = 0.1, margin 4 h (as measured; see README, "Interface
 # treatments"): rho, p. The volume form's remaining error at 4 h is the viscous shock tails
 # inside the margin; 10 h from the shocks it is below 0.05 % in rho.
-PLATEAU_BOUNDS = {("paper", 0.4): (0.0090, 0.023), ("volume", 0.4): (0.0020, 0.0050),
-                  ("delta", 0.5): (0.0030, 0.0080)}
+PLATEAU_BOUNDS = {
+    ("paper", 0.4): (0.0090, 0.023),
+    ("volume", 0.4): (0.0020, 0.0050),
+    ("delta", 0.5): (0.0030, 0.0080),
+}
 
 
 @pytest.mark.parametrize("form,alpha", list(PLATEAU_BOUNDS))
@@ -100,29 +108,44 @@ def test_volume_form_removes_the_bias_and_keeps_interfaces_clean():
     rho_deep, p_deep, _ = first_plateau_means(volume, margin_h=10)
     rho_paper, _, _ = first_plateau_means(paper, margin_h=10)
     assert abs(rho_deep / 1.640 - 1) <= 0.0006 and abs(p_deep / 0.640 - 1) <= 0.0015
-    assert abs(rho_paper / 1.640 - 1) >= 0.006             # the paper's bias, for contrast
+    assert abs(rho_paper / 1.640 - 1) >= 0.006  # the paper's bias, for contrast
     near_alpha_beta, near_gamma_alpha = slice(275, 285), slice(195, 205)
     for where, t, quantity in [(near_alpha_beta, 0.2, "p"), (near_gamma_alpha, 0.1, "rho")]:
-        assert (contact_spread(volume, t, where, quantity)
-                <= contact_spread(paper, t, where, quantity))
+        assert contact_spread(volume, t, where, quantity) <= contact_spread(
+            paper, t, where, quantity
+        )
 
 
 def test_treatments_study_reduces_a_summary_per_case(tmp_path):
     """The comparison of `snakemake treatments` on two tiny real runs: one row per case,
     finite measures, the volume form's plateau below the paper's, the headline rows."""
     import pandas as pd
+
+    from sphshock.io import write_netcdf
+    from sphshock.sph.output import run_dataset
+    from sphshock.sph.solver import run
     from sphshock.studies import config as st
     from sphshock.studies import summary as sm
     from sphshock.studies import treatments as tr
-    from sphshock.sph.output import run_dataset
-    from sphshock.io import write_netcdf
-    from sphshock.sph.solver import run
 
-    config = {"layouts": {"sandwich": {"scene": "zisis2013"}}, "t_end": 0.2,
-              "output_times": [0.1, 0.2], "time_step": {"cfl": 0.1},
-              "treatments": {"grids": [{"name": "t", "layout": ["sandwich"], "Ca_ratio": [0.25],
-                                        "mass_flux_form": ["paper", "volume"],
-                                        "alpha_rho": [0.4], "n_per_length": [200]}]}}
+    config = {
+        "layouts": {"sandwich": {"scene": "zisis2013"}},
+        "t_end": 0.2,
+        "output_times": [0.1, 0.2],
+        "time_step": {"cfl": 0.1},
+        "treatments": {
+            "grids": [
+                {
+                    "name": "t",
+                    "layout": ["sandwich"],
+                    "Ca_ratio": [0.25],
+                    "mass_flux_form": ["paper", "volume"],
+                    "alpha_rho": [0.4],
+                    "n_per_length": [200],
+                }
+            ]
+        },
+    }
     study = tr.treatments_study(config)
     rows = []
     for case in study.cases:

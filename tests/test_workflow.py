@@ -24,13 +24,14 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from test_study import expected_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-ENV = {**os.environ, "PATH": os.pathsep.join([str(Path(sys.executable).parent),
-                                              os.environ.get("PATH", "")])}
+ENV = {
+    **os.environ,
+    "PATH": os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]),
+}
 PACKAGE = ROOT / "sphshock"
 # (--configfile takes several files: targets go before it, further files after it)
 TEST_CONFIG = ["--configfile", "config/test.yaml"]
@@ -55,17 +56,26 @@ def package_copy(where: Path) -> Path:
 def env_with(python_path: Path | None) -> dict:
     if python_path is None:
         return ENV
-    return {**ENV, "PYTHONPATH": os.pathsep.join([str(python_path),
-                                                  os.environ.get("PYTHONPATH", "")])}
+    return {
+        **ENV,
+        "PYTHONPATH": os.pathsep.join([str(python_path), os.environ.get("PYTHONPATH", "")]),
+    }
 
 
 def snakemake(workdir: Path, *args, check: bool = True, timeout: float = 300, env=None):
-    proc = subprocess.run(SNAKEMAKE + list(args), cwd=workdir, env=env or ENV,
-                          capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(
+        SNAKEMAKE + list(args),
+        cwd=workdir,
+        env=env or ENV,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
     output = proc.stdout + proc.stderr
     if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"
-                             f"{output[-6000:]}")
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{output[-6000:]}"
+        )
     return proc.returncode, output
 
 
@@ -84,6 +94,7 @@ def job_counts(output: str) -> dict:
 
 def merged_config(*files) -> dict:
     """The config Snakemake sees: config.yaml updated by each --configfile (lists replaced)."""
+
     def update(base, new):
         for key, value in new.items():
             if isinstance(value, dict) and isinstance(base.get(key), dict):
@@ -91,6 +102,7 @@ def merged_config(*files) -> dict:
             else:
                 base[key] = value
         return base
+
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     for f in files:
         update(config, yaml.safe_load(Path(f).read_text()))
@@ -102,23 +114,41 @@ def expected_jobs(config: dict) -> dict:
     cases = expected_cases(config)
     runs = set(cases)
     layouts = len({c[0] for c in cases})
-    jobs = {"warm_numba_cache": 1, "case_table": 1, "summarize": 1, "all": 1,
-            "case_table_layout": layouts, "summarize_layout": layouts,
-            "figure_stability_map": 1, "figure_momentum_drift": 1, "figure_cost_vs_resolution": 1,
-            "warm_exact_cache": 1, "figure_errors_vs_resolution": 1}
+    jobs = {
+        "warm_numba_cache": 1,
+        "case_table": 1,
+        "summarize": 1,
+        "all": 1,
+        "case_table_layout": layouts,
+        "summarize_layout": layouts,
+        "figure_stability_map": 1,
+        "figure_momentum_drift": 1,
+        "figure_cost_vs_resolution": 1,
+        "warm_exact_cache": 1,
+        "figure_errors_vs_resolution": 1,
+    }
     n = (config.get("figures") or {}).get("n_per_length", config["grids"][0]["n_per_length"][0])
     jobs["figure_errors_vs_alpha_rho"] = len({c[0] for c in cases if c[1] == n})
     spec = config.get("paper_profiles")
     if spec:
         jobs["figure_paper_profiles"] = len(spec["alpha_rho"])
-        runs |= {(spec["layout"], spec["n_per_length"], float(spec["Ca_ratio"]),
-                  float(spec["impedance_ratio"]), float(a)) for a in spec["alpha_rho"]}
+        runs |= {
+            (
+                spec["layout"],
+                spec["n_per_length"],
+                float(spec["Ca_ratio"]),
+                float(spec["impedance_ratio"]),
+                float(a),
+            )
+            for a in spec["alpha_rho"]
+        }
     jobs["simulate"] = len(runs)
     jobs["total"] = sum(jobs.values())
     return jobs
 
 
 # --- the DAG --------------------------------------------------------------------------------
+
 
 def test_default_sweep_dag_has_the_jobs_its_axes_imply(tmp_path):
     work = workflow_copy(tmp_path / "wf")
@@ -143,15 +173,24 @@ def test_lint_only_asks_for_software_environments(tmp_path):
     assert all("conda environment or container" in line for line in findings), findings
 
 
-@pytest.mark.parametrize("grid, words", [
-    ({"alpha_rhoo": [0.4]}, ["Additional properties", "alpha_rhoo"]),
-    ({"alpha_rho": [-0.4]}, ["alpha_rho", "minimum"]),
-    ({"layout": ["sandwhich"]}, ["grids[0] (g).layout", "sandwhich"]),
-])
+@pytest.mark.parametrize(
+    "grid, words",
+    [
+        ({"alpha_rhoo": [0.4]}, ["Additional properties", "alpha_rhoo"]),
+        ({"alpha_rho": [-0.4]}, ["alpha_rho", "minimum"]),
+        ({"layout": ["sandwhich"]}, ["grids[0] (g).layout", "sandwhich"]),
+    ],
+)
 def test_invalid_config_is_refused_naming_the_key(tmp_path, grid, words):
     work = workflow_copy(tmp_path / "wf")
-    bad = {"name": "g", "layout": ["sandwich"], "Ca_ratio": [0.25], "alpha_rho": [0.4],
-           "n_per_length": [100], **grid}
+    bad = {
+        "name": "g",
+        "layout": ["sandwich"],
+        "Ca_ratio": [0.25],
+        "alpha_rho": [0.4],
+        "n_per_length": [100],
+        **grid,
+    }
     (work / "bad.yaml").write_text(yaml.safe_dump({"grids": [bad]}))
     code, output = snakemake(work, "-n", "--configfile", "bad.yaml", check=False)
     assert code != 0
@@ -160,6 +199,7 @@ def test_invalid_config_is_refused_naming_the_key(tmp_path, grid, words):
 
 
 # --- a tiny real sweep ------------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
@@ -186,16 +226,22 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
     cases = expected_cases(config)
     with xr.open_dataset(work / "results" / "summary.nc", engine="netcdf4") as ds:
         ds.load()
-    for axis, k in zip(("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho"),
-                       range(5)):
+    for axis, k in zip(
+        ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho"), range(5)
+    ):
         assert sorted(ds[axis].values.tolist()) == sorted({c[k] for c in cases}), axis
     assert int(ds.attrs["n_cases"]) == len(cases)
     assert np.isfinite(ds["job_wall_seconds"]).sum() == len(cases)
     assert np.isfinite(ds["particle_steps_per_second"]).sum() == len(cases)
     # the run made to fail is recorded as unstable; the sweep went on
-    bad = ds.sel(layout="no_viscosity", n_per_length=100, Ca_ratio=0.25, impedance_ratio=1.0,
-                 mass_flux_form="paper",
-                 alpha_rho=0.4)
+    bad = ds.sel(
+        layout="no_viscosity",
+        n_per_length=100,
+        Ca_ratio=0.25,
+        impedance_ratio=1.0,
+        mass_flux_form="paper",
+        alpha_rho=0.4,
+    )
     assert int(bad["completed"]) == 0 and ds.attrs["n_unstable"] >= 1
     assert bad["failure_criterion"].item() and float(bad["failure_time"]) < 0.1
     assert (ds["completed"].sel(layout="sandwich", n_per_length=200) == 1).any()
@@ -208,30 +254,42 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
         values = worst.values[completed.values]
         assert values.size and np.isfinite(values).all(), name
     # the paper's first plateau at t = 0.1 is within a few per cent at n = 200
-    first = ds["rho_mean_rel_error"].sel(layout="sandwich", n_per_length=200, Ca_ratio=0.25,
-                                         impedance_ratio=1.0, mass_flux_form="paper",
-                                         alpha_rho=0.4, time=0.1)
+    first = ds["rho_mean_rel_error"].sel(
+        layout="sandwich",
+        n_per_length=200,
+        Ca_ratio=0.25,
+        impedance_ratio=1.0,
+        mass_flux_form="paper",
+        alpha_rho=0.4,
+        time=0.1,
+    )
     assert 0 < float(first.max()) < 0.05
 
 
 def test_csv_and_figures_and_report(sweep):
     work, _ = sweep
     table = (work / "results" / "summary.csv").read_text().splitlines()
-    assert table[0].startswith("layout,n_per_length,Ca_ratio,impedance_ratio,mass_flux_form,"
-                               "alpha_rho")
+    assert table[0].startswith(
+        "layout,n_per_length,Ca_ratio,impedance_ratio,mass_flux_form,alpha_rho"
+    )
     assert len(table) > len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
     pngs = sorted((work / "results" / "figures").rglob("*.png"))
-    assert len(pngs) == sum(v for k, v in expected_jobs(
-        merged_config(ROOT / "config" / "test.yaml")).items() if k.startswith("figure_"))
+    assert len(pngs) == sum(
+        v
+        for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
+        if k.startswith("figure_")
+    )
     for png in pngs:
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
-    _, output = snakemake(work, "--report", "report.html", *TEST_CONFIG,
-                          env=env_with(work.parent / "src"))
+    _, output = snakemake(
+        work, "--report", "report.html", *TEST_CONFIG, env=env_with(work.parent / "src")
+    )
     html = (work / "report.html").read_text()
     assert "momentum_drift.png" in html and "stability_map.png" in html
 
 
 # --- reruns follow the code ---------------------------------------------------------------------
+
 
 def job_reasons(output: str) -> dict:
     """{rule: the set of reasons Snakemake gives for its jobs} from a dry run's output."""
@@ -242,12 +300,18 @@ def job_reasons(output: str) -> dict:
             rule = line.split()[1].rstrip(":")
         elif line.startswith("reason:") and rule:
             reasons.setdefault(rule, set()).update(
-                r.split(":")[0].strip() for r in line[len("reason:"):].split(";"))
+                r.split(":")[0].strip() for r in line[len("reason:") :].split(";")
+            )
     return reasons
 
 
-def _dry_run_after_edit(sweep, relative: str, text: str = "\n# a comment\n",
-                        replace: tuple[str, str] | None = None, reasons: bool = False):
+def _dry_run_after_edit(
+    sweep,
+    relative: str,
+    text: str = "\n# a comment\n",
+    replace: tuple[str, str] | None = None,
+    reasons: bool = False,
+):
     """Jobs `snakemake -n` plans after appending `text` to a file of the sweep's package
     copy, or replacing one string in it (the file is restored afterwards)."""
     work, _ = sweep
@@ -296,8 +360,11 @@ def test_a_comment_in_a_module_of_the_exact_solutions_reruns_the_summaries_not_t
 
 def test_a_comment_in_a_figure_module_reruns_only_the_figures(sweep):
     counts = _dry_run_after_edit(sweep, "figures/summary.py")
-    figures = {k: v for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
-               if k.startswith("figure_")}
+    figures = {
+        k: v
+        for k, v in expected_jobs(merged_config(ROOT / "config" / "test.yaml")).items()
+        if k.startswith("figure_")
+    }
     assert {k: v for k, v in counts.items() if k not in ("all", "total")} == figures
 
 
@@ -305,15 +372,18 @@ def test_an_edit_of_a_scene_file_no_case_uses_reruns_nothing(sweep):
     assert _dry_run_after_edit(sweep, "scenes/gap.yaml") == {}
     # a used scene: a comment changes nothing either, a value reruns its cases
     assert _dry_run_after_edit(sweep, "scenes/zisis2013.yaml") == {}
-    counts = _dry_run_after_edit(sweep, "scenes/zisis2013.yaml",
-                                 replace=("alpha_u: 1.0", "alpha_u: 1.1"))
+    counts = _dry_run_after_edit(
+        sweep, "scenes/zisis2013.yaml", replace=("alpha_u: 1.0", "alpha_u: 1.1")
+    )
     assert counts["simulate"] == len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
 
 
 def test_one_case_is_rebuilt_by_its_path(sweep):
     work, _ = sweep
-    target = ("results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
-              "mass_flux_form~paper/alpha_rho~0.4.nc")
+    target = (
+        "results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
+        "mass_flux_form~paper/alpha_rho~0.4.nc"
+    )
     (work / target).unlink()
     _, output = snakemake(work, target, "-j1", *TEST_CONFIG, env=env_with(work.parent / "src"))
     assert job_counts(output) == {"simulate": 1, "total": 1}
@@ -332,8 +402,9 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
     new = len(grids[0]["layout"]) * len(grids[0]["Ca_ratio"]) * len(grids[0]["n_per_length"])
     assert job_counts(output)["simulate"] == new
     # a changed layout: only its cases run (Snakemake sees the changed scene overrides)
-    (work / "stack.yaml").write_text(yaml.safe_dump(
-        {"layouts": {"stack": {"stack": {"layers": 3}}}}))
+    (work / "stack.yaml").write_text(
+        yaml.safe_dump({"layouts": {"stack": {"stack": {"layers": 3}}}})
+    )
     _, output = snakemake(work, "-n", *TEST_CONFIG, "stack.yaml", env=env_with(work.parent / "src"))
     stack_cases = [c for c in expected_cases(config) if c[0] == "stack"]
     counts = job_counts(output)
@@ -344,14 +415,21 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
 def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
     work, _ = sweep
     # a case outside the grid, large enough to be killed mid-way
-    target = ("results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
-              "mass_flux_form~paper/alpha_rho~0.4.nc")
-    proc = subprocess.Popen(SNAKEMAKE + [target, "-j1", *TEST_CONFIG], cwd=work,
-                            env=env_with(work.parent / "src"),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    target = (
+        "results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
+        "mass_flux_form~paper/alpha_rho~0.4.nc"
+    )
+    proc = subprocess.Popen(
+        SNAKEMAKE + [target, "-j1", *TEST_CONFIG],
+        cwd=work,
+        env=env_with(work.parent / "src"),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         pid = _wait_for_run(proc, target)
-        time.sleep(1.0)                                  # let it integrate for a while
+        time.sleep(1.0)  # let it integrate for a while
         os.kill(pid, signal.SIGKILL)
         output, _ = proc.communicate(timeout=60)
     finally:
@@ -360,8 +438,7 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
             proc.wait()
     assert proc.returncode != 0, output[-3000:]
     assert not (work / target).exists()
-    assert not [p for p in (work / target).parent.glob("*.nc")
-                if "n_per_length~6000" in str(p)]
+    assert not [p for p in (work / target).parent.glob("*.nc") if "n_per_length~6000" in str(p)]
     # a rerun schedules the case again (no partial file mistaken for a result)
     _, output = snakemake(work, target, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
     assert job_counts(output) == {"simulate": 1, "total": 1}
@@ -373,8 +450,9 @@ def _wait_for_run(proc: subprocess.Popen, target: str, timeout: float = 60.0) ->
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if proc.poll() is not None:
-            raise AssertionError(f"snakemake ended before the run started:\n"
-                                 f"{proc.stdout.read()[-3000:]}")
+            raise AssertionError(
+                f"snakemake ended before the run started:\n{proc.stdout.read()[-3000:]}"
+            )
         for entry in Path("/proc").iterdir():
             if not entry.name.isdigit():
                 continue
@@ -382,8 +460,11 @@ def _wait_for_run(proc: subprocess.Popen, target: str, timeout: float = 60.0) ->
                 argv = (entry / "cmdline").read_bytes().split(b"\0")
             except OSError:
                 continue
-            if (target.encode() in argv and b"run" in argv
-                    and any(a.endswith(b"sphshock") for a in argv)):
+            if (
+                target.encode() in argv
+                and b"run" in argv
+                and any(a.endswith(b"sphshock") for a in argv)
+            ):
                 return int(entry.name)
         time.sleep(0.1)
     raise AssertionError("the sphshock run process did not start")

@@ -53,8 +53,8 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from sphshock.exact.solution import ExactSolution, exact_solutions
 from sphshock.exact.godunov import level_crossings
+from sphshock.exact.solution import ExactSolution, exact_solutions
 from sphshock.io import atomic_output
 from sphshock.scene import Scene, scene_from_dict
 
@@ -67,11 +67,16 @@ WAVE_FRACTION = 0.02
 COLUMNS = {
     "time": ("output time", "f"),
     "kind": ("row kind: plateau, interface, shock or profile", "s"),
-    "plateau": ("row key within its time: the plateau's index (left to right) on plateau "
-                "rows; the interface, shock and profile rows follow on", "i"),
+    "plateau": (
+        "row key within its time: the plateau's index (left to right) on plateau "
+        "rows; the interface, shock and profile rows follow on",
+        "i",
+    ),
     "label": ("what the row measures", "s"),
-    "solution": ("exact solution compared with: chained Riemann problems or Godunov reference",
-                 "s"),
+    "solution": (
+        "exact solution compared with: chained Riemann problems or Godunov reference",
+        "s",
+    ),
     "material": ("material of the plateau or shock; left|right for an interface", "s"),
     "layer": ("initial layer index of the plateau or shock (left layer of an interface)", "i"),
     "x_left": ("exact left end of the plateau; exact position of an interface or shock", "f"),
@@ -80,8 +85,10 @@ COLUMNS = {
     "right_wave": ("what bounds the plateau on the right", "s"),
     "headline": ("1: a disturbed plateau beside a material interface (SPEC.md headline)", "i"),
     "n_particles": ("number of particles measured", "i"),
-    "exact_rho": ("exact density (shock rows: the mid value whose crossing locates the "
-                  "SPH shock)", "f"),
+    "exact_rho": (
+        "exact density (shock rows: the mid value whose crossing locates the SPH shock)",
+        "f",
+    ),
     "exact_u": ("exact velocity", "f"),
     "exact_p": ("exact pressure", "f"),
     "scale_rho": ("denominator of the relative density errors", "f"),
@@ -102,8 +109,7 @@ COLUMNS = {
     "l1_rho": ("L1 error of rho relative to rho_exact, volume weighted", "f"),
     "l1_u": ("L1 error of u over u_scale, volume weighted", "f"),
     "l1_p": ("L1 error of p over p_scale, volume weighted", "f"),
-    "exact_uncertainty_l1_rho": ("self-convergence L1 of the exact solution's rho (0: chain)",
-                                 "f"),
+    "exact_uncertainty_l1_rho": ("self-convergence L1 of the exact solution's rho (0: chain)", "f"),
     "exact_uncertainty_l1_u": ("self-convergence L1 of the exact solution's u (0: chain)", "f"),
     "exact_uncertainty_l1_p": ("self-convergence L1 of the exact solution's p (0: chain)", "f"),
 }
@@ -115,8 +121,10 @@ def run_scene(ds: xr.Dataset) -> Scene:
     try:
         text = ds.attrs["scene"]
     except KeyError:
-        raise ValueError("the dataset has no 'scene' attribute (the scene YAML of the run); "
-                         "is it an sphshock run?") from None
+        raise ValueError(
+            "the dataset has no 'scene' attribute (the scene YAML of the run); "
+            "is it an sphshock run?"
+        ) from None
     return scene_from_dict(yaml.safe_load(text), source="dataset attribute 'scene'")
 
 
@@ -128,16 +136,20 @@ def particle_layers(ds: xr.Dataset, scene: Scene) -> np.ndarray:
     sizes = [i1 - i0 for i0, i1 in scene.layer_index_ranges()]
     n = ds.sizes["particle"]
     if sum(sizes) != n:
-        raise ValueError(f"the run has {n} particles but the scene's layers hold {sum(sizes)} "
-                         "(sum of round(x1 n_l) - round(x0 n_l)); cannot tell the layers apart")
+        raise ValueError(
+            f"the run has {n} particles but the scene's layers hold {sum(sizes)} "
+            "(sum of round(x1 n_l) - round(x0 n_l)); cannot tell the layers apart"
+        )
     layer = np.repeat(np.arange(len(sizes)), sizes)
     names = ds.attrs.get("material_names", ",".join(scene.material_names)).split(",")
     material = np.asarray(ds["material"].values)
     expected = np.array([names.index(scene.layers[k].material) for k in layer])
     if not np.array_equal(material, expected):
         bad = int(np.flatnonzero(material != expected)[0])
-        raise ValueError(f"particle {bad} has material {names[material[bad]]!r} but the layer "
-                         f"it should belong to is {scene.layers[layer[bad]].material!r}")
+        raise ValueError(
+            f"particle {bad} has material {names[material[bad]]!r} but the layer "
+            f"it should belong to is {scene.layers[layer[bad]].material!r}"
+        )
     return layer
 
 
@@ -149,22 +161,31 @@ def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, o
     """All rows of one output time."""
     ex = sol.sample(x, layer)
     rows = []
-    unc = {f"exact_uncertainty_{k}": sol.uncertainty.get(k, np.nan)
-           for k in ("l1_rho", "l1_u", "l1_p")}
+    unc = {
+        f"exact_uncertainty_{k}": sol.uncertainty.get(k, np.nan) for k in ("l1_rho", "l1_u", "l1_p")
+    }
     common = dict(time=sol.t, solution=sol.kind, **unc)
     got = {"rho": rho, "u": u, "p": p}
 
     for pl in sol.plateaus:
-        inner = ((layer == pl.layer) & (x - margin_h * h >= pl.x_left)
-                 & (x + margin_h * h < pl.x_right))
+        inner = (
+            (layer == pl.layer) & (x - margin_h * h >= pl.x_left) & (x + margin_h * h < pl.x_right)
+        )
         exact = {"rho": pl.rho, "u": pl.u, "p": pl.p}
         scales = {"rho": pl.rho, "u": _scale(pl.u, sol.u_scale), "p": _scale(pl.p, sol.p_scale)}
-        row = dict(kind="plateau", label=f"plateau {pl.index} ({pl.material}, "
-                   f"{pl.left_wave} | {pl.right_wave})", material=pl.material, layer=pl.layer,
-                   x_left=pl.x_left, x_right=pl.x_right, left_wave=pl.left_wave,
-                   right_wave=pl.right_wave, n_particles=int(inner.sum()),
-                   headline=int(pl.disturbed and "contact" in (pl.left_wave, pl.right_wave)),
-                   **common)
+        row = dict(
+            kind="plateau",
+            label=f"plateau {pl.index} ({pl.material}, {pl.left_wave} | {pl.right_wave})",
+            material=pl.material,
+            layer=pl.layer,
+            x_left=pl.x_left,
+            x_right=pl.x_right,
+            left_wave=pl.left_wave,
+            right_wave=pl.right_wave,
+            n_particles=int(inner.sum()),
+            headline=int(pl.disturbed and "contact" in (pl.left_wave, pl.right_wave)),
+            **common,
+        )
         for name in ("rho", "u", "p"):
             row[f"exact_{name}"] = exact[name]
             row[f"scale_{name}"] = scales[name]
@@ -179,11 +200,20 @@ def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, o
     for c in sol.contacts:
         near = np.abs(x - c["x"]) <= osc_h * h
         scale = _scale(c["p"], sol.p_scale)
-        row = dict(kind="interface", label=f"interface {c['left_material']}|{c['right_material']} "
-                   f"(layers {c['left_layer']}|{c['right_layer']})",
-                   material=f"{c['left_material']}|{c['right_material']}", layer=c["left_layer"],
-                   x_left=c["x"], x_right=c["x"], n_particles=int(near.sum()), exact_p=c["p"],
-                   exact_u=c["u"], scale_p=scale, **common)
+        row = dict(
+            kind="interface",
+            label=f"interface {c['left_material']}|{c['right_material']} "
+            f"(layers {c['left_layer']}|{c['right_layer']})",
+            material=f"{c['left_material']}|{c['right_material']}",
+            layer=c["left_layer"],
+            x_left=c["x"],
+            x_right=c["x"],
+            n_particles=int(near.sum()),
+            exact_p=c["p"],
+            exact_u=c["u"],
+            scale_p=scale,
+            **common,
+        )
         # a wave passing the interface right now (the exact p is not flat within
         # osc_h + margin_h smoothing lengths) is no oscillation: not measured then
         window = np.abs(x - c["x"]) <= (osc_h + margin_h) * h
@@ -197,13 +227,14 @@ def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, o
         if left.size and right.size:
             a, b = left[np.argmax(x[left])], right[np.argmin(x[right])]
             # each end particle reaches half its own length m/rho towards the interface
-            row["x_sph"] = float(0.5 * (x[a] + 0.5 * mass[a] / rho[a]
-                                        + x[b] - 0.5 * mass[b] / rho[b]))
+            row["x_sph"] = float(
+                0.5 * (x[a] + 0.5 * mass[a] / rho[a] + x[b] - 0.5 * mass[b] / rho[b])
+            )
             row["position_error"] = row["x_sph"] - c["x"]
             row["position_error_dx"] = row["position_error"] / dx
         rows.append(row)
 
-    for s in sol.shocks if sol.t > 0 else []:      # at t = 0 the shocks have no width yet
+    for s in sol.shocks if sol.t > 0 else []:  # at t = 0 the shocks have no width yet
         same = [pl for pl in sol.plateaus if pl.layer == s["layer"]]
         before = [pl for pl in same if pl.x_right <= s["x"] + 1e-12]
         after = [pl for pl in same if pl.x_left >= s["x"] - 1e-12]
@@ -211,29 +242,51 @@ def _errors_at(sol: ExactSolution, x, u, rho, p, h, mass, layer, dx, margin_h, o
         hi = 0.5 * (after[0].x_left + after[0].x_right) if after else np.inf
         sel = (layer == s["layer"]) & (x >= lo) & (x <= hi)
         level = 0.5 * (s["rho_left"] + s["rho_right"])
-        row = dict(kind="shock", label=f"{s['family']}-facing shock in {s['material']}",
-                   material=s["material"], layer=s["layer"], x_left=s["x"], x_right=s["x"],
-                   n_particles=int(sel.sum()), exact_rho=level, **common)
+        row = dict(
+            kind="shock",
+            label=f"{s['family']}-facing shock in {s['material']}",
+            material=s["material"],
+            layer=s["layer"],
+            x_left=s["x"],
+            x_right=s["x"],
+            n_particles=int(sel.sum()),
+            exact_rho=level,
+            **common,
+        )
         crossings = level_crossings(x[sel], rho[sel], level) if sel.sum() > 1 else np.empty(0)
         if crossings.size:
             x_sph = float(crossings[np.argmin(np.abs(crossings - s["x"]))])
-            row.update(x_sph=x_sph, position_error=x_sph - s["x"],
-                       position_error_dx=(x_sph - s["x"]) / dx)
+            row.update(
+                x_sph=x_sph, position_error=x_sph - s["x"], position_error_dx=(x_sph - s["x"]) / dx
+            )
         rows.append(row)
 
     vol = mass / rho
-    rows.append(dict(
-        kind="profile", label="whole profile", n_particles=int(x.size),
-        l1_rho=float(np.sum(vol * np.abs(rho - ex["rho"]) / ex["rho"]) / np.sum(vol)),
-        l1_u=float(np.sum(vol * np.abs(u - ex["u"])) / np.sum(vol) / sol.u_scale),
-        l1_p=float(np.sum(vol * np.abs(p - ex["p"])) / np.sum(vol) / sol.p_scale),
-        scale_u=sol.u_scale, scale_p=sol.p_scale, **common))
+    rows.append(
+        dict(
+            kind="profile",
+            label="whole profile",
+            n_particles=int(x.size),
+            l1_rho=float(np.sum(vol * np.abs(rho - ex["rho"]) / ex["rho"]) / np.sum(vol)),
+            l1_u=float(np.sum(vol * np.abs(u - ex["u"])) / np.sum(vol) / sol.u_scale),
+            l1_p=float(np.sum(vol * np.abs(p - ex["p"])) / np.sum(vol) / sol.p_scale),
+            scale_u=sol.u_scale,
+            scale_p=sol.p_scale,
+            **common,
+        )
+    )
     return rows
 
 
-def error_table(ds: xr.Dataset, times=None, margin_h: float = 4.0, osc_h: float = 3.0, *,
-                lattice_shift: bool | float = True,
-                n_cells: int | None = None) -> xr.Dataset:
+def error_table(
+    ds: xr.Dataset,
+    times=None,
+    margin_h: float = 4.0,
+    osc_h: float = 3.0,
+    *,
+    lattice_shift: bool | float = True,
+    n_cells: int | None = None,
+) -> xr.Dataset:
     """The error table of a run (see the module docstring), one row per measured item.
 
     ds: a run Dataset (dims time, particle; x, u, rho, p, h over both; material and mass
@@ -247,25 +300,46 @@ def error_table(ds: xr.Dataset, times=None, margin_h: float = 4.0, osc_h: float 
     scene = run_scene(ds)
     layer = particle_layers(ds, scene)
     dx = 1.0 / scene.n_per_length
-    shift = (0.5 * dx if lattice_shift is True else 0.0 if lattice_shift is False
-             else float(lattice_shift))
+    shift = (
+        0.5 * dx
+        if lattice_shift is True
+        else 0.0
+        if lattice_shift is False
+        else float(lattice_shift)
+    )
     all_times = np.asarray(ds["time"].values, dtype=float)
     times = all_times if times is None else np.atleast_1d(np.asarray(times, dtype=float))
     index = []
     for t in times:
         hit = np.flatnonzero(np.isclose(all_times, t, rtol=1e-12, atol=1e-12))
         if not hit.size:
-            raise ValueError(f"time {t} is not an output time of the run "
-                             f"({', '.join(f'{v:g}' for v in all_times)})")
+            raise ValueError(
+                f"time {t} is not an output time of the run "
+                f"({', '.join(f'{v:g}' for v in all_times)})"
+            )
         index.append(int(hit[0]))
     mass = np.asarray(ds["mass"].values, dtype=float)
     sols = exact_solutions(scene, [float(all_times[j]) for j in index], n_cells=n_cells)
     rows = []
     for j, sol in zip(index, sols):
-        get = lambda name: np.asarray(ds[name].values[j], dtype=float)    # noqa: E731
-        found = _errors_at(sol, get("x") + shift, get("u"), get("rho"), get("p"), get("h"),
-                           mass, layer, dx, margin_h, osc_h)
-        for key, row in enumerate(found):            # (time, plateau) is a unique key
+
+        def get(name, j=j):
+            return np.asarray(ds[name].values[j], dtype=float)
+
+        found = _errors_at(
+            sol,
+            get("x") + shift,
+            get("u"),
+            get("rho"),
+            get("p"),
+            get("h"),
+            mass,
+            layer,
+            dx,
+            margin_h,
+            osc_h,
+        )
+        for key, row in enumerate(found):  # (time, plateau) is a unique key
             row["plateau"] = key
         rows.extend(found)
     cells = max([int(s.uncertainty.get("n_fine", 0)) for s in sols] + [0])
@@ -277,25 +351,29 @@ def _table(rows: list, scene: Scene, ds: xr.Dataset, margin_h, osc_h, shift, cel
     for name, (long_name, kind) in COLUMNS.items():
         values = [r.get(name, _FILL[kind]) for r in rows]
         dtype = {"f": float, "i": np.int64, "s": object}[kind]
-        data[name] = ("row", np.array(values, dtype=dtype),
-                      {"long_name": long_name, "units": "1"})
-    table = xr.Dataset(data, coords={"row": ("row", np.arange(len(rows)),
-                                             {"long_name": "row index", "units": "1"})})
-    table.attrs.update({
-        "title": f"errors of run of scene {scene.name} against the exact solution",
-        "scene_name": scene.name,
-        "source_run": ds.attrs.get("title", ""),
-        "code_version": ds.attrs.get("code_version", ""),
-        "margin_h": float(margin_h),
-        "osc_h": float(osc_h),
-        "lattice_shift": float(shift),
-        "reference_cells": cells,          # 0: only the chained solution was needed
-        "normalisation": (
-            "relative to the exact value; where it is below 1e-6 of the scale, u over "
-            "u_scale = |u_impact| and p over p_scale = impact plateau pressure; L1 volume "
-            "weighted (m/rho), rho relative, u over u_scale, p over p_scale"),
-        "settings": ds.attrs.get("settings", ""),
-    })
+        data[name] = ("row", np.array(values, dtype=dtype), {"long_name": long_name, "units": "1"})
+    table = xr.Dataset(
+        data,
+        coords={"row": ("row", np.arange(len(rows)), {"long_name": "row index", "units": "1"})},
+    )
+    table.attrs.update(
+        {
+            "title": f"errors of run of scene {scene.name} against the exact solution",
+            "scene_name": scene.name,
+            "source_run": ds.attrs.get("title", ""),
+            "code_version": ds.attrs.get("code_version", ""),
+            "margin_h": float(margin_h),
+            "osc_h": float(osc_h),
+            "lattice_shift": float(shift),
+            "reference_cells": cells,  # 0: only the chained solution was needed
+            "normalisation": (
+                "relative to the exact value; where it is below 1e-6 of the scale, u over "
+                "u_scale = |u_impact| and p over p_scale = impact plateau pressure; L1 volume "
+                "weighted (m/rho), rho relative, u over u_scale, p over p_scale"
+            ),
+            "settings": ds.attrs.get("settings", ""),
+        }
+    )
     return table
 
 
@@ -317,10 +395,19 @@ def write_error_table(table: xr.Dataset, out_path: str | Path) -> Path:
 def compact_table(table: xr.Dataset) -> str:
     """The columns a reader scans first, one line per plateau, interface, shock, profile."""
     frame = table.to_dataframe()
-    columns = {"time": "t", "label": "what", "solution": "exact", "n_particles": "n",
-               "rho_mean_rel_error": "rho mean", "rho_max_rel_error": "rho max",
-               "p_mean_rel_error": "p mean", "u_mean_rel_error": "u mean",
-               "oscillation": "oscill.", "position_error_dx": "pos err/dx",
-               "l1_rho": "L1 rho", "l1_p": "L1 p"}
+    columns = {
+        "time": "t",
+        "label": "what",
+        "solution": "exact",
+        "n_particles": "n",
+        "rho_mean_rel_error": "rho mean",
+        "rho_max_rel_error": "rho max",
+        "p_mean_rel_error": "p mean",
+        "u_mean_rel_error": "u mean",
+        "oscillation": "oscill.",
+        "position_error_dx": "pos err/dx",
+        "l1_rho": "L1 rho",
+        "l1_p": "L1 p",
+    }
     frame = frame[[c for c in columns if c in frame]].rename(columns=columns)
     return frame.to_string(index=False, na_rep="", float_format=lambda v: f"{v:.3g}")

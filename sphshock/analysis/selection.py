@@ -20,8 +20,9 @@ def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
     forms = [str(f) for f in ds["mass_flux_form"].values]
     if form not in forms:
         if len(forms) != 1:
-            raise ValueError(f"the summary has no runs with mass_flux_form {form!r} "
-                             f"(it has {', '.join(forms)})")
+            raise ValueError(
+                f"the summary has no runs with mass_flux_form {form!r} (it has {', '.join(forms)})"
+            )
         form = forms[0]
     return ds.sel(mass_flux_form=form, drop=True)
 
@@ -29,22 +30,31 @@ def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
 def error_variables(ds: xr.Dataset) -> list[str]:
     """The summary's error-table variables: those over the table's keys (time, plateau)."""
     keys = {"time", "plateau"}
-    return [name for name, var in ds.data_vars.items()
-            if keys & set(var.dims) and var.dtype.kind == "f"]
+    return [
+        name for name, var in ds.data_vars.items() if keys & set(var.dims) and var.dtype.kind == "f"
+    ]
 
 
 # The measures drawn by default (names of sphshock.errors' table), and the one that picks
 # the best alpha_rho: the L1 error of the whole density profile weighs the plateau bias of
 # the mass flux against the oscillations it removes.
-DEFAULT_MEASURES = ("rho_mean_rel_error", "p_mean_rel_error", "p_max_rel_error", "oscillation",
-                    "l1_rho")
+DEFAULT_MEASURES = (
+    "rho_mean_rel_error",
+    "p_mean_rel_error",
+    "p_max_rel_error",
+    "oscillation",
+    "l1_rho",
+)
 BEST_BY = "l1_rho"
 # Plateau measures are taken over the table's headline plateaus (disturbed plateaus beside
 # a material interface) with at least this many particles in their interior: a plateau of
 # one or two particles at a free surface says little about the scheme.
 MIN_PLATEAU_PARTICLES = 5
 PREFERRED = (
-    ("rho", "mean", "rel"), ("p", "mean", "rel"), ("p", "max", "rel"), ("oscillation",),
+    ("rho", "mean", "rel"),
+    ("p", "mean", "rel"),
+    ("p", "max", "rel"),
+    ("oscillation",),
     ("l1", "rho"),
 )
 

@@ -24,8 +24,9 @@ def power_law_fit(x, y) -> tuple[float, float, int]:
     if count < 3:
         return float(slope), np.nan, count
     residual = ly - (intercept + slope * lx)
-    stderr = math.sqrt(float(np.sum(residual ** 2)) / (count - 2)
-                       / float(np.sum((lx - lx.mean()) ** 2)))
+    stderr = math.sqrt(
+        float(np.sum(residual**2)) / (count - 2) / float(np.sum((lx - lx.mean()) ** 2))
+    )
     return float(slope), stderr, count
 
 

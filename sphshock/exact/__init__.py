@@ -34,4 +34,3 @@ Three solutions of a layered scene, from the most exact to the most general:
 `exact_solution(scene, t)` picks the chained solution when ``t <= valid_until`` and the
 reference otherwise, and says which. `exact_dataset` and `plateau_table` present it.
 """
-

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-
-
 from sphshock.scene import Scene, load_scene
 
 DEFAULT_MIN_DENSITY_FRACTION = 1e-6
@@ -18,7 +16,6 @@ class CavitationError(ValueError):
 
 class ExactSolutionError(RuntimeError):
     """The reference scheme or the wave chain met a state it cannot continue from."""
-
 
 
 def physics_key(scene: Scene) -> str:

@@ -4,14 +4,28 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 import numpy as np
 
 from sphshock.scene import Scene
-from .base import CavitationError, DEFAULT_MIN_DENSITY_FRACTION, ExactSolutionError, as_scene, physics_key
-from .kernels import STATUS_BAD_STATE, STATUS_CAVITATION, STATUS_NO_CONVERGENCE, STATUS_OK, godunov_run, plateau_runs
+
+from .base import (
+    DEFAULT_MIN_DENSITY_FRACTION,
+    CavitationError,
+    ExactSolutionError,
+    as_scene,
+    physics_key,
+)
+from .kernels import (
+    STATUS_BAD_STATE,
+    STATUS_CAVITATION,
+    STATUS_NO_CONVERGENCE,
+    STATUS_OK,
+    godunov_run,
+    plateau_runs,
+)
 from .waves import Plateau, WavePattern, wave_pattern
 
 # Default fine resolution of the Godunov reference (cells over the whole target): at most
@@ -20,7 +34,8 @@ from .waves import Plateau, WavePattern, wave_pattern
 DEFAULT_REFERENCE_CELLS = 16000
 # Budget of the default reference: N^2 c_max t_max; zisis2013 to t = 0.35 (c_max = 2) takes
 # the full 16 000 cells (about 3 s with the half-resolution run).
-_REFERENCE_BUDGET = DEFAULT_REFERENCE_CELLS ** 2 * 2.0 * 0.35
+_REFERENCE_BUDGET = DEFAULT_REFERENCE_CELLS**2 * 2.0 * 0.35
+
 
 @dataclass
 class ReferenceProfile:
@@ -31,6 +46,7 @@ class ReferenceProfile:
     module: rho relative to the local rho, u by u_scale, p by p_scale. For this first-order
     scheme the difference estimates the error of the finer run.
     """
+
     scene: Scene
     t: float
     x: np.ndarray
@@ -102,8 +118,7 @@ def _reference_cells(scene: Scene, counts: list[int]):
         cols["layer"].append(np.full(nk, k, dtype=np.int32))
         # face k of the kernel: xa = right edge of the cell before, xb = left edge of the cell
         cols["xb"].append(edges[:-1])
-        cols["xa"].append(np.concatenate(([scene.layers[k - 1].x[1] if gap else x0],
-                                          edges[1:-1])))
+        cols["xa"].append(np.concatenate(([scene.layers[k - 1].x[1] if gap else x0], edges[1:-1])))
         cols["open"].append(np.concatenate(([k == 0 or gap], np.zeros(nk - 1, bool))))
     x_end = scene.layers[-1].x[1]
     cols["xa"].append([x_end])
@@ -120,10 +135,16 @@ def _steady_time_step(scene: Scene, counts: list[int], cfl: float) -> float:
         pattern = wave_pattern(scene)
     except (CavitationError, ExactSolutionError):
         return 0.0
-    cell_mass = [scene.materials[layer.material].rho0 * (layer.x[1] - layer.x[0]) / n
-                 for layer, n in zip(scene.layers, counts)]
-    rate = max(reg.rho / math.sqrt(scene.materials[reg.material].Ca) / cell_mass[reg.layer]
-               for epoch in pattern.epochs for reg in epoch.regions if reg.kind == "plateau")
+    cell_mass = [
+        scene.materials[layer.material].rho0 * (layer.x[1] - layer.x[0]) / n
+        for layer, n in zip(scene.layers, counts)
+    ]
+    rate = max(
+        reg.rho / math.sqrt(scene.materials[reg.material].Ca) / cell_mass[reg.layer]
+        for epoch in pattern.epochs
+        for reg in epoch.regions
+        if reg.kind == "plateau"
+    )
     return 0.95 * cfl / rate
 
 
@@ -131,22 +152,52 @@ def _run_reference(scene: Scene, times: np.ndarray, counts: list[int], cfl: floa
     c = _reference_cells(scene, counts)
     start = time.perf_counter()
     (rho, uu, p, xl, xr, fopen, status, steps, where, t_fail) = godunov_run(
-        c["mass"], c["rho0"], c["Ca"], c["rho0"].copy(), c["u"], c["xa"], c["xb"], c["open"],
-        np.asarray(times, float), cfl, floor, _steady_time_step(scene, counts, cfl))
+        c["mass"],
+        c["rho0"],
+        c["Ca"],
+        c["rho0"].copy(),
+        c["u"],
+        c["xa"],
+        c["xb"],
+        c["open"],
+        np.asarray(times, float),
+        cfl,
+        floor,
+        _steady_time_step(scene, counts, cfl),
+    )
     wall = time.perf_counter() - start
     n = c["mass"].size
     if status != STATUS_OK:
-        what = {STATUS_CAVITATION: "cavitation at a face (a material torn below "
-                             f"{floor:g} of its rho0)",
-                STATUS_NO_CONVERGENCE: "the face Riemann solver did not converge",
-                STATUS_BAD_STATE: "a cell reached a non-positive or non-finite state"}[status]
+        what = {
+            STATUS_CAVITATION: "cavitation at a face (a material torn below "
+            f"{floor:g} of its rho0)",
+            STATUS_NO_CONVERGENCE: "the face Riemann solver did not converge",
+            STATUS_BAD_STATE: "a cell reached a non-positive or non-finite state",
+        }[status]
         raise (CavitationError if status == STATUS_CAVITATION else ExactSolutionError)(
             f"Godunov reference of scene {scene.name!r} ({n} cells) stopped at "
             f"t = {t_fail:.6g}, step {steps}, {'cell' if status == STATUS_BAD_STATE else 'face'} "
-            f"{where}: {what}")
-    return [ReferenceProfile(scene, float(t), 0.5 * (xl[j] + xr[j]), rho[j], uu[j], p[j],
-                             c["material"], c["layer"], xl[j], xr[j], fopen[j], n, steps, wall)
-            for j, t in enumerate(times)]
+            f"{where}: {what}"
+        )
+    return [
+        ReferenceProfile(
+            scene,
+            float(t),
+            0.5 * (xl[j] + xr[j]),
+            rho[j],
+            uu[j],
+            p[j],
+            c["material"],
+            c["layer"],
+            xl[j],
+            xr[j],
+            fopen[j],
+            n,
+            steps,
+            wall,
+        )
+        for j, t in enumerate(times)
+    ]
 
 
 def impact_scales(scene: Scene, pattern: WavePattern | None = None) -> tuple[float, float]:
@@ -168,11 +219,15 @@ def default_reference_cells(scene: Scene, t_max: float) -> int:
     return int(min(DEFAULT_REFERENCE_CELLS, max(2000, n)))
 
 
-def reference_profiles(scene: Scene | str, times: Sequence[float], *,
-                       n_cells: int | None = None, cfl: float = 0.9,
-                       convergence: bool = True,
-                       min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION
-                       ) -> list[ReferenceProfile]:
+def reference_profiles(
+    scene: Scene | str,
+    times: Sequence[float],
+    *,
+    n_cells: int | None = None,
+    cfl: float = 0.9,
+    convergence: bool = True,
+    min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION,
+) -> list[ReferenceProfile]:
     """Godunov reference profiles at several times from one run (cached).
 
     With `convergence`, a second run with half the cells per layer gives the
@@ -203,22 +258,27 @@ def reference_profiles(scene: Scene | str, times: Sequence[float], *,
     return fine
 
 
-def _self_convergence(fine: ReferenceProfile, coarse: ReferenceProfile, u_scale: float,
-                      p_scale: float) -> dict:
+def _self_convergence(
+    fine: ReferenceProfile, coarse: ReferenceProfile, u_scale: float, p_scale: float
+) -> dict:
     """L1 differences of a run and the run with half the cells, in mass coordinates: each
     coarse cell against the mean of its two fine cells, weighted by the coarse cell width."""
     w = coarse.x_right - coarse.x_left
-    pair = lambda a: 0.5 * (a[0::2] + a[1::2])                        # noqa: E731
+    pair = lambda a: 0.5 * (a[0::2] + a[1::2])  # noqa: E731
     d_rho = np.abs(coarse.rho - pair(fine.rho)) / coarse.rho
-    return {"l1_rho": float(np.sum(w * d_rho) / np.sum(w)),
-            "l1_u": float(np.sum(w * np.abs(coarse.u - pair(fine.u))) / np.sum(w) / u_scale),
-            "l1_p": float(np.sum(w * np.abs(coarse.p - pair(fine.p))) / np.sum(w) / p_scale),
-            "max_rho": float(d_rho.max()),
-            "n_coarse": int(coarse.n_cells), "n_fine": int(fine.n_cells)}
+    return {
+        "l1_rho": float(np.sum(w * d_rho) / np.sum(w)),
+        "l1_u": float(np.sum(w * np.abs(coarse.u - pair(fine.u))) / np.sum(w) / u_scale),
+        "l1_p": float(np.sum(w * np.abs(coarse.p - pair(fine.p))) / np.sum(w) / p_scale),
+        "max_rho": float(d_rho.max()),
+        "n_coarse": int(coarse.n_cells),
+        "n_fine": int(fine.n_cells),
+    }
 
 
-def reference_profile(scene: Scene | str, t: float, *, n_cells: int | None = None,
-                      cfl: float = 0.9) -> ReferenceProfile:
+def reference_profile(
+    scene: Scene | str, t: float, *, n_cells: int | None = None, cfl: float = 0.9
+) -> ReferenceProfile:
     """The Godunov reference at time t with its self-convergence estimate (see
     `reference_profiles`)."""
     return reference_profiles(scene, [t], n_cells=n_cells, cfl=cfl)[0]
@@ -232,8 +292,13 @@ def level_crossings(x: np.ndarray, y: np.ndarray, level: float) -> np.ndarray:
     return x[j] + frac * (x[j + 1] - x[j])
 
 
-def reference_plateaus(ref: ReferenceProfile, u_scale: float, p_scale: float,
-                        tol: float = 2e-4, min_width: float = 5e-3):
+def reference_plateaus(
+    ref: ReferenceProfile,
+    u_scale: float,
+    p_scale: float,
+    tol: float = 2e-4,
+    min_width: float = 5e-3,
+):
     """Constant regions of a reference profile and the shocks and contacts between them.
 
     A plateau is a run of cells of one layer, at least `min_width` (and 8 cells) long,
@@ -263,11 +328,23 @@ def reference_plateaus(ref: ReferenceProfile, u_scale: float, p_scale: float,
         found = []
         for s, e in zip(starts, ends):
             rv, uv, pv = (float(np.median(v[s:e])) for v in (rho, u, p))
-            found.append(Plateau(0, 0, layer.material, k, float(ref.x_left[i0 + s]),
-                                 float(ref.x_right[i0 + e - 1]), rv, uv, pv,
-                                 bound(i0 + s, k, True), bound(i0 + e - 1, k, False), "plateau",
-                                 bool(abs(pv) > tol * p_scale
-                                      or abs(uv - layer.u) > tol * u_scale)))
+            found.append(
+                Plateau(
+                    0,
+                    0,
+                    layer.material,
+                    k,
+                    float(ref.x_left[i0 + s]),
+                    float(ref.x_right[i0 + e - 1]),
+                    rv,
+                    uv,
+                    pv,
+                    bound(i0 + s, k, True),
+                    bound(i0 + e - 1, k, False),
+                    "plateau",
+                    bool(abs(pv) > tol * p_scale or abs(uv - layer.u) > tol * u_scale),
+                )
+            )
         for a, b in zip(found[:-1], found[1:]):
             sel = (ref.x > a.x_right) & (ref.x < b.x_left) & (ref.layer == k)
             if abs(b.p - a.p) > 10 * tol * p_scale and sel.sum() <= 30:
@@ -276,18 +353,36 @@ def reference_plateaus(ref: ReferenceProfile, u_scale: float, p_scale: float,
                 x_mid = level_crossings(xs, rs, 0.5 * (a.rho + b.rho))
                 family = "right" if a.p > b.p else "left"
                 up, down = (a, b) if family == "left" else (b, a)
-                shocks.append({"x": float(x_mid[0]) if x_mid.size else 0.5 * (a.x_right + b.x_left),
-                               "family": family, "speed": np.nan, "layer": k,
-                               "material": layer.material, "rho_left": a.rho, "rho_right": b.rho,
-                               "p_left": a.p, "p_right": b.p,
-                               "upstream_rho": up.rho, "downstream_rho": down.rho})
+                shocks.append(
+                    {
+                        "x": float(x_mid[0]) if x_mid.size else 0.5 * (a.x_right + b.x_left),
+                        "family": family,
+                        "speed": np.nan,
+                        "layer": k,
+                        "material": layer.material,
+                        "rho_left": a.rho,
+                        "rho_right": b.rho,
+                        "p_left": a.p,
+                        "p_right": b.p,
+                        "upstream_rho": up.rho,
+                        "downstream_rho": down.rho,
+                    }
+                )
         plateaus.extend(found)
         if k + 1 < n_layers and not ref.face_open[last[k] + 1]:
             i, j = last[k], first[k + 1]
-            contacts.append({"x": float(ref.x_right[i]), "left_layer": k, "right_layer": k + 1,
-                             "left_material": layer.material,
-                             "right_material": scene.layers[k + 1].material,
-                             "p": 0.5 * (ref.p[i] + ref.p[j]), "u": 0.5 * (ref.u[i] + ref.u[j]),
-                             "rho_left": ref.rho[i], "rho_right": ref.rho[j]})
+            contacts.append(
+                {
+                    "x": float(ref.x_right[i]),
+                    "left_layer": k,
+                    "right_layer": k + 1,
+                    "left_material": layer.material,
+                    "right_material": scene.layers[k + 1].material,
+                    "p": 0.5 * (ref.p[i] + ref.p[j]),
+                    "u": 0.5 * (ref.u[i] + ref.u[j]),
+                    "rho_left": ref.rho[i],
+                    "rho_right": ref.rho[j],
+                }
+            )
     plateaus = [replace(pl, region=n, index=n) for n, pl in enumerate(plateaus)]
     return plateaus, shocks, contacts

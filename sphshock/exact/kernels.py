@@ -12,11 +12,11 @@ import math
 import numpy as np
 from numba import njit
 
-
 EPS = 2.220446049250313e-16
 
 # Status codes of the Numba kernels.
 STATUS_OK, STATUS_CAVITATION, STATUS_NO_CONVERGENCE, STATUS_BAD_STATE = 0, 1, 2, 3
+
 
 @njit(cache=True)
 def wave_curve(p, Ca, c, rho_s, p_s):
@@ -52,16 +52,24 @@ def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor
     jump = abs(pL - pR) + ZL * ZR / Zs * abs(du)
     if jump * max(CaL / rhoL, CaR / rhoR) <= 1e-8:
         inv = 1.0 / Zs
-        return ((ZR * pL + ZL * pR - ZL * ZR * du) * inv, (ZL * uL + ZR * uR + pL - pR) * inv,
-                STATUS_OK, 0)
+        return (
+            (ZR * pL + ZL * pR - ZL * ZR * du) * inv,
+            (ZL * uL + ZR * uR + pL - pR) * inv,
+            STATUS_OK,
+            0,
+        )
     Zh = ZL * ZR / Zs
     a = max(pL + (floor * rho0L - rhoL) / CaL, pR + (floor * rho0R - rhoR) / CaR)
     a_is_floor = True
     b = np.inf
     # the attainable accuracy of p*: round-off of the pressures and velocities involved
-    scale = (abs(pL) + abs(pR) + Zh * (abs(uL) + abs(uR))
-             + EPS * (max(rhoL, rho0L) / CaL + max(rhoR, rho0R) / CaR))
-    p = (ZR * pL + ZL * pR - ZL * ZR * du) / (ZL + ZR)        # acoustic guess
+    scale = (
+        abs(pL)
+        + abs(pR)
+        + Zh * (abs(uL) + abs(uR))
+        + EPS * (max(rhoL, rho0L) / CaL + max(rhoR, rho0R) / CaR)
+    )
+    p = (ZR * pL + ZL * pR - ZL * ZR * du) / (ZL + ZR)  # acoustic guess
     if not p > a:
         p = a + 0.5 * (max(pL, pR) - a)
     for it in range(1, 101):
@@ -87,7 +95,7 @@ def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor
                 a_is_floor = False
             if b < np.inf:
                 pn = 0.5 * (a + b)
-            else:                         # (round-off only: g < 0 but no step up)
+            else:  # (round-off only: g < 0 but no step up)
                 pn = p + max(p - a, scale)
         p = pn
     return p, np.nan, STATUS_NO_CONVERGENCE, 100
@@ -104,8 +112,21 @@ def star_state(rho0L, CaL, rhoL, uL, rho0R, CaR, rhoR, uR, floor):
     (p*, u*, status, iterations); status 1 = cavitation (the root lies below the floor),
     2 = no convergence.
     """
-    return _star_core(rho0L, CaL, 1.0 / math.sqrt(CaL), rhoL, (rhoL - rho0L) / CaL, uL,
-                      rho0R, CaR, 1.0 / math.sqrt(CaR), rhoR, (rhoR - rho0R) / CaR, uR, floor)
+    return _star_core(
+        rho0L,
+        CaL,
+        1.0 / math.sqrt(CaL),
+        rhoL,
+        (rhoL - rho0L) / CaL,
+        uL,
+        rho0R,
+        CaR,
+        1.0 / math.sqrt(CaR),
+        rhoR,
+        (rhoR - rho0R) / CaR,
+        uR,
+        floor,
+    )
 
 
 @njit(cache=True)
@@ -151,8 +172,8 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, 
     pf = np.zeros(n + 1)
     ua = np.zeros(n + 1)
     ub = np.zeros(n + 1)
-    wl = np.zeros(n + 1)    # mass flux of the wave entering cell k-1 from face k
-    wr = np.zeros(n + 1)    # mass flux of the wave entering cell k from face k
+    wl = np.zeros(n + 1)  # mass flux of the wave entering cell k-1 from face k
+    wr = np.zeros(n + 1)  # mass flux of the wave entering cell k from face k
     out_rho = np.empty((n_out, n))
     out_u = np.empty((n_out, n))
     out_p = np.empty((n_out, n))
@@ -188,11 +209,11 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, 
             i = k - 1
             if k == 0 or k == n or is_open[k]:
                 pf[k] = 0.0
-                if k > 0:                                   # material on the left
+                if k > 0:  # material on the left
                     f, _ = wave_curve(0.0, Ca[i], c[i], r[i], pc[i])
                     ua[k] = u[i] - f
                     wl[k] = _mass_flux(0.0, Ca[i], c[i], r[i], pc[i])
-                if k < n:                                   # material on the right
+                if k < n:  # material on the right
                     f, _ = wave_curve(0.0, Ca[k], c[k], r[k], pc[k])
                     ub[k] = u[k] + f
                     wr[k] = _mass_flux(0.0, Ca[k], c[k], r[k], pc[k])
@@ -203,11 +224,23 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, 
                 wl[k] = r[i] * c[i]
                 wr[k] = r[k] * c[k]
             else:
-                ps, us, status, _ = _star_core(rho0[i], Ca[i], c[i], r[i], pc[i], u[i],
-                                               rho0[k], Ca[k], c[k], r[k], pc[k], u[k], floor)
+                ps, us, status, _ = _star_core(
+                    rho0[i],
+                    Ca[i],
+                    c[i],
+                    r[i],
+                    pc[i],
+                    u[i],
+                    rho0[k],
+                    Ca[k],
+                    c[k],
+                    r[k],
+                    pc[k],
+                    u[k],
+                    floor,
+                )
                 if status != STATUS_OK:
-                    return (out_rho, out_u, out_p, out_xl, out_xr, out_open,
-                            status, steps, k, t)
+                    return (out_rho, out_u, out_p, out_xl, out_xr, out_open, status, steps, k, t)
                 pf[k] = ps
                 ua[k] = us
                 ub[k] = us
@@ -233,8 +266,18 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, 
             xa[i] += dt * ua[i]
             xb[i] += dt * ub[i]
             if not (tau[i] > 0.0 and tau[i] < np.inf and abs(u[i]) < np.inf):
-                return (out_rho, out_u, out_p, out_xl, out_xr, out_open,
-                        STATUS_BAD_STATE, steps, i, t)
+                return (
+                    out_rho,
+                    out_u,
+                    out_p,
+                    out_xl,
+                    out_xr,
+                    out_open,
+                    STATUS_BAD_STATE,
+                    steps,
+                    i,
+                    t,
+                )
         xa[n] += dt * ua[n]
         xb[n] += dt * ub[n]
         if any_gap:
@@ -270,8 +313,7 @@ def plateau_runs(rho, u, p, tol_rho, tol_u, tol_p, min_cells):
             umax2 = max(umax, u[j])
             pmin2 = min(pmin, p[j])
             pmax2 = max(pmax, p[j])
-            if (rmax2 - rmin2 > tol_rho * rmin2 or umax2 - umin2 > tol_u
-                    or pmax2 - pmin2 > tol_p):
+            if rmax2 - rmin2 > tol_rho * rmin2 or umax2 - umin2 > tol_u or pmax2 - pmin2 > tol_p:
                 break
             rmin, rmax, umin, umax, pmin, pmax = rmin2, rmax2, umin2, umax2, pmin2, pmax2
             j += 1

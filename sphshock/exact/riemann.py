@@ -6,13 +6,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from .base import CavitationError, DEFAULT_MIN_DENSITY_FRACTION, ExactSolutionError, ZERO_STRENGTH
+
+from .base import DEFAULT_MIN_DENSITY_FRACTION, ZERO_STRENGTH, CavitationError, ExactSolutionError
 from .kernels import STATUS_CAVITATION, STATUS_OK, star_state, wave_curve
 
 
 @dataclass(frozen=True)
 class MaterialState:
     """A constant state of one material: reference density, Cauchy number, rho and u."""
+
     rho0: float
     Ca: float
     rho: float
@@ -27,7 +29,7 @@ class MaterialState:
         return 1.0 / math.sqrt(self.Ca)
 
     @classmethod
-    def at_pressure(cls, rho0: float, Ca: float, p: float, u: float = 0.0) -> "MaterialState":
+    def at_pressure(cls, rho0: float, Ca: float, p: float, u: float = 0.0) -> MaterialState:
         return cls(rho0, Ca, rho0 + Ca * p, u)
 
     def check(self, side: str) -> None:
@@ -47,6 +49,7 @@ class Wave:
     speed: the shock speed (lab frame); for a rarefaction the speed of its head.
     head, tail: the speeds of the fan's first and last characteristics (= speed for a shock).
     """
+
     family: str
     kind: str
     speed: float
@@ -72,6 +75,7 @@ class RiemannSolution:
     left_wave/right_wave: the outer waves (None on a vacuum side); the contact (or the free
     surface) moves with u_star.
     """
+
     left: MaterialState | None
     right: MaterialState | None
     p_star: float
@@ -93,8 +97,10 @@ class RiemannSolution:
         u = np.full(xi.shape, np.nan)
         side = np.zeros(xi.shape, dtype=np.int8)
         left_of_contact = xi < self.u_star
-        for K, wave, mask, sign in ((self.left, self.left_wave, left_of_contact, -1),
-                                    (self.right, self.right_wave, ~left_of_contact, 1)):
+        for K, wave, mask, sign in (
+            (self.left, self.left_wave, left_of_contact, -1),
+            (self.right, self.right_wave, ~left_of_contact, 1),
+        ):
             if K is None:
                 continue
             side[mask] = sign
@@ -129,8 +135,12 @@ def _outer_wave(K: MaterialState, p_star: float, u_star: float, family: str) -> 
     return Wave(family, "rarefaction", head, head, u_star + sign * K.c)
 
 
-def riemann(left: MaterialState | None, right: MaterialState | None, *,
-            min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION) -> RiemannSolution:
+def riemann(
+    left: MaterialState | None,
+    right: MaterialState | None,
+    *,
+    min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION,
+) -> RiemannSolution:
     """Solve the Riemann problem between two materials (or a material and vacuum).
 
     Raises `CavitationError` when the rarefactions would stretch a material below
@@ -148,26 +158,49 @@ def riemann(left: MaterialState | None, right: MaterialState | None, *,
         f, _ = wave_curve(0.0, K.Ca, K.c, K.rho, K.p)
         u_star = K.u + f if left is None else K.u - f
         wave = _outer_wave(K, 0.0, u_star, family)
-        return RiemannSolution(left, right, 0.0, u_star,
-                               K.rho0 if left is not None else np.nan,
-                               K.rho0 if right is not None else np.nan,
-                               wave if left is not None else None,
-                               wave if right is not None else None)
-    p, u, status, it = star_state(left.rho0, left.Ca, left.rho, left.u,
-                                   right.rho0, right.Ca, right.rho, right.u,
-                                   min_density_fraction)
+        return RiemannSolution(
+            left,
+            right,
+            0.0,
+            u_star,
+            K.rho0 if left is not None else np.nan,
+            K.rho0 if right is not None else np.nan,
+            wave if left is not None else None,
+            wave if right is not None else None,
+        )
+    p, u, status, it = star_state(
+        left.rho0,
+        left.Ca,
+        left.rho,
+        left.u,
+        right.rho0,
+        right.Ca,
+        right.rho,
+        right.u,
+        min_density_fraction,
+    )
     if status == STATUS_CAVITATION:
         raise CavitationError(
             f"no physical solution of the Riemann problem between left {left} and right "
             f"{right}: the materials are pulled apart (u_R - u_L = {right.u - left.u:.6g}, "
             f"p_L = {left.p:.6g}, p_R = {right.p:.6g}) so hard that the rarefactions would "
             f"stretch a material below {min_density_fraction:g} of its rho0 (cavitation); the "
-            f"linear EoS with unlimited tension does not describe such a state")
+            f"linear EoS with unlimited tension does not describe such a state"
+        )
     if status != STATUS_OK:
-        raise ExactSolutionError(f"the star-pressure iteration did not converge for left "
-                                 f"{left} and right {right}")
+        raise ExactSolutionError(
+            f"the star-pressure iteration did not converge for left {left} and right {right}"
+        )
     rho_l = left.rho + left.Ca * (p - left.p)
     rho_r = right.rho + right.Ca * (p - right.p)
-    return RiemannSolution(left, right, p, u, rho_l, rho_r,
-                           _outer_wave(left, p, u, "left"), _outer_wave(right, p, u, "right"),
-                           it)
+    return RiemannSolution(
+        left,
+        right,
+        p,
+        u,
+        rho_l,
+        rho_r,
+        _outer_wave(left, p, u, "left"),
+        _outer_wave(right, p, u, "right"),
+        it,
+    )

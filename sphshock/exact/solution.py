@@ -3,19 +3,20 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Sequence
-
-import numpy as np
 
 import numba
+import numpy as np
 
 from sphshock.io import write_flag
 from sphshock.scene import Scene
+
 from .base import as_scene
 from .godunov import ReferenceProfile, impact_scales, reference_plateaus, reference_profiles
 from .waves import Plateau, wave_pattern
+
 
 @dataclass
 class ExactSolution:
@@ -27,6 +28,7 @@ class ExactSolution:
     self-convergence of the reference otherwise). u_scale, p_scale: the impact scales.
     sample(x, layer=None): rho, u, p, material at positions x (see `WavePattern.sample`).
     """
+
     scene: Scene
     t: float
     kind: str
@@ -47,17 +49,22 @@ class ExactSolution:
     @property
     def note(self) -> str:
         if self.kind == "chained":
-            return (f"chained Riemann problems (exact to round-off; valid until "
-                    f"t = {self.valid_until:.6g})")
+            return (
+                f"chained Riemann problems (exact to round-off; valid until "
+                f"t = {self.valid_until:.6g})"
+            )
         sc = self.uncertainty
-        return (f"Godunov reference with {sc.get('n_fine')} cells (t = {self.t:g} is after the "
-                f"chain's valid_until = {self.valid_until:.6g}: {self.reason}); "
-                f"self-convergence against {sc.get('n_coarse')} cells: L1 rho {sc['l1_rho']:.2e}, "
-                f"u {sc['l1_u']:.2e}, p {sc['l1_p']:.2e}")
+        return (
+            f"Godunov reference with {sc.get('n_fine')} cells (t = {self.t:g} is after the "
+            f"chain's valid_until = {self.valid_until:.6g}: {self.reason}); "
+            f"self-convergence against {sc.get('n_coarse')} cells: L1 rho {sc['l1_rho']:.2e}, "
+            f"u {sc['l1_u']:.2e}, p {sc['l1_p']:.2e}"
+        )
 
 
-def exact_solutions(scene: Scene | str, times: Sequence[float], *,
-                    n_cells: int | None = None) -> list[ExactSolution]:
+def exact_solutions(
+    scene: Scene | str, times: Sequence[float], *, n_cells: int | None = None
+) -> list[ExactSolution]:
     """`exact_solution` at several times, with one reference run for all times that need it."""
     scene = as_scene(scene)
     pattern = wave_pattern(scene)
@@ -70,26 +77,51 @@ def exact_solutions(scene: Scene | str, times: Sequence[float], *,
         if t in refs:
             ref = refs[t]
             plats, shocks, contacts = reference_plateaus(ref, u_scale, p_scale)
-            out.append(ExactSolution(scene, t, "reference", pattern.valid_until, pattern.reason,
-                                     plats, contacts, shocks, dict(ref.self_convergence),
-                                     u_scale, p_scale, ref.sample, ref))
+            out.append(
+                ExactSolution(
+                    scene,
+                    t,
+                    "reference",
+                    pattern.valid_until,
+                    pattern.reason,
+                    plats,
+                    contacts,
+                    shocks,
+                    dict(ref.self_convergence),
+                    u_scale,
+                    p_scale,
+                    ref.sample,
+                    ref,
+                )
+            )
         else:
-            out.append(ExactSolution(
-                scene, t, "chained", pattern.valid_until, pattern.reason, pattern.plateaus(t),
-                pattern.contacts(t), pattern.shocks(t),
-                {"l1_rho": 0.0, "l1_u": 0.0, "l1_p": 0.0, "max_rho": 0.0},
-                u_scale, p_scale, lambda x, layer=None, t=t: pattern.sample(x, t, layer)))
+            out.append(
+                ExactSolution(
+                    scene,
+                    t,
+                    "chained",
+                    pattern.valid_until,
+                    pattern.reason,
+                    pattern.plateaus(t),
+                    pattern.contacts(t),
+                    pattern.shocks(t),
+                    {"l1_rho": 0.0, "l1_u": 0.0, "l1_p": 0.0, "max_rho": 0.0},
+                    u_scale,
+                    p_scale,
+                    lambda x, layer=None, t=t: pattern.sample(x, t, layer),
+                )
+            )
     return out
 
 
-def exact_solution(scene: Scene | str, t: float, *,
-                   n_cells: int | None = None) -> ExactSolution:
+def exact_solution(scene: Scene | str, t: float, *, n_cells: int | None = None) -> ExactSolution:
     """The exact solution at time t: chained when t <= valid_until, else the reference."""
     return exact_solutions(scene, [t], n_cells=n_cells)[0]
 
 
-def exact_dataset(scene: Scene | str, t, x=None, layer=None, *, n_points: int = 2201,
-                  n_cells: int | None = None):
+def exact_dataset(
+    scene: Scene | str, t, x=None, layer=None, *, n_points: int = 2201, n_cells: int | None = None
+):
     """The exact solution as an xarray Dataset with dims (time, particle).
 
     t: one time or several. x: sample positions, 1D (the same at every time) or
@@ -124,52 +156,83 @@ def exact_dataset(scene: Scene | str, t, x=None, layer=None, *, n_points: int = 
         for k in ("rho", "u", "p", "material"):
             rows[k].append(s[k])
     attrs = {
-        "x": "position", "rho": "exact density", "u": "exact velocity", "p": "exact pressure",
-        "material": "material index (-1: vacuum)"}
-    data = {k: (("time", "particle"), np.array(v), {"long_name": attrs[k], "units": "1"})
-            for k, v in rows.items()}
+        "x": "position",
+        "rho": "exact density",
+        "u": "exact velocity",
+        "p": "exact pressure",
+        "material": "material index (-1: vacuum)",
+    }
+    data = {
+        k: (("time", "particle"), np.array(v), {"long_name": attrs[k], "units": "1"})
+        for k, v in rows.items()
+    }
     data["material"][2]["flag_meanings"] = " ".join(scene.material_names)
-    data["solution"] = ("time", np.array([s.kind for s in sols], dtype=object),
-                        {"long_name": "chained Riemann problems or Godunov reference",
-                         "units": "1"})
+    data["solution"] = (
+        "time",
+        np.array([s.kind for s in sols], dtype=object),
+        {"long_name": "chained Riemann problems or Godunov reference", "units": "1"},
+    )
     for name in ("l1_rho", "l1_u", "l1_p"):
-        data[f"uncertainty_{name}"] = ("time", np.array([s.uncertainty[name] for s in sols]), {
-            "long_name": f"self-convergence estimate of the solution, {name} (0: exact chain)",
-            "units": "1"})
+        data[f"uncertainty_{name}"] = (
+            "time",
+            np.array([s.uncertainty[name] for s in sols]),
+            {
+                "long_name": f"self-convergence estimate of the solution, {name} (0: exact chain)",
+                "units": "1",
+            },
+        )
     pattern = wave_pattern(scene)
     ds = xr.Dataset(data, coords={"time": ("time", times, {"long_name": "time", "units": "1"})})
-    ds.attrs.update({
-        "title": f"exact solution of scene {scene.name}",
-        "scene_name": scene.name, "scene": scene.to_yaml(),
-        "material_names": ",".join(scene.material_names),
-        "valid_until": float(pattern.valid_until),
-        "valid_until_reason": pattern.reason,
-        "solution_kinds": ",".join(s.kind for s in sols),
-        "notes": " | ".join(s.note for s in sols),
-    })
+    ds.attrs.update(
+        {
+            "title": f"exact solution of scene {scene.name}",
+            "scene_name": scene.name,
+            "scene": scene.to_yaml(),
+            "material_names": ",".join(scene.material_names),
+            "valid_until": float(pattern.valid_until),
+            "valid_until_reason": pattern.reason,
+            "solution_kinds": ",".join(s.kind for s in sols),
+            "notes": " | ".join(s.note for s in sols),
+        }
+    )
     return ds
 
 
-def plateau_table(scene: Scene | str, t: float, *, n_cells: int | None = None,
-                  include_fans: bool = True) -> str:
+def plateau_table(
+    scene: Scene | str, t: float, *, n_cells: int | None = None, include_fans: bool = True
+) -> str:
     """A text table of the plateaus at time t (region, material, x-range, rho, u, p, waves)."""
     scene = as_scene(scene)
     sol = exact_solution(scene, t, n_cells=n_cells)
-    plats = (wave_pattern(scene).plateaus(t, include_fans=include_fans)
-             if sol.kind == "chained" else sol.plateaus)
-    lines = [f"scene {scene.name}, t = {t:g}: {sol.note}",
-             f"{'region':>6}  {'material':<9} {'x from':>9} {'x to':>9} {'rho':>10} {'u':>10} "
-             f"{'p':>10}  bounded by (left | right)"]
+    plats = (
+        wave_pattern(scene).plateaus(t, include_fans=include_fans)
+        if sol.kind == "chained"
+        else sol.plateaus
+    )
+    lines = [
+        f"scene {scene.name}, t = {t:g}: {sol.note}",
+        f"{'region':>6}  {'material':<9} {'x from':>9} {'x to':>9} {'rho':>10} {'u':>10} "
+        f"{'p':>10}  bounded by (left | right)",
+    ]
     for pl in plats:
-        vals = (f"{'fan':>10} {'fan':>10} {'fan':>10}" if pl.kind == "fan"
-                else f"{pl.rho:10.6f} {pl.u:10.6f} {pl.p:10.6f}")
-        lines.append(f"{pl.index:>6}  {pl.material:<9} {pl.x_left:9.5f} {pl.x_right:9.5f} {vals}"
-                     f"  {pl.left_wave} | {pl.right_wave}")
+        vals = (
+            f"{'fan':>10} {'fan':>10} {'fan':>10}"
+            if pl.kind == "fan"
+            else f"{pl.rho:10.6f} {pl.u:10.6f} {pl.p:10.6f}"
+        )
+        lines.append(
+            f"{pl.index:>6}  {pl.material:<9} {pl.x_left:9.5f} {pl.x_right:9.5f} {vals}"
+            f"  {pl.left_wave} | {pl.right_wave}"
+        )
     if sol.shocks:
-        lines.append("shocks: " + ", ".join(
-            f"x = {s['x']:.5f} ({s['family']}-facing in {s['material']}"
-            + (f", speed {s['speed']:.5f})" if np.isfinite(s["speed"]) else ")")
-            for s in sol.shocks))
+        lines.append(
+            "shocks: "
+            + ", ".join(
+                f"x = {s['x']:.5f} ({s['family']}-facing in {s['material']}"
+                + (f", speed {s['speed']:.5f})" if np.isfinite(s["speed"]) else ")")
+                for s in sol.shocks
+            )
+        )
     return "\n".join(lines)
 
 

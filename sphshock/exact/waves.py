@@ -8,16 +8,25 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphshock.scene import Scene
-from .base import CavitationError, DEFAULT_MIN_DENSITY_FRACTION, ExactSolutionError, ZERO_STRENGTH, as_scene, physics_key
+
+from .base import (
+    DEFAULT_MIN_DENSITY_FRACTION,
+    ZERO_STRENGTH,
+    CavitationError,
+    ExactSolutionError,
+    as_scene,
+    physics_key,
+)
 from .riemann import MaterialState, RiemannSolution, Wave, riemann
+
 
 @dataclass(frozen=True)
 class _Front:
-    kind: str          # "shock", "contact", "free surface", "rarefaction head"/"... tail"
+    kind: str  # "shock", "contact", "free surface", "rarefaction head"/"... tail"
     x0: float
     t0: float
     speed: float
-    family: str = ""   # "left"/"right" for waves
+    family: str = ""  # "left"/"right" for waves
 
     def x(self, t: float) -> float:
         return self.x0 + self.speed * (t - self.t0)
@@ -26,16 +35,16 @@ class _Front:
 @dataclass(frozen=True)
 class _Region:
     id: int
-    kind: str                  # "vacuum", "plateau" or "fan"
+    kind: str  # "vacuum", "plateau" or "fan"
     material: str | None = None
     layer: int = -1
     rho: float = np.nan
     u: float = np.nan
     p: float = np.nan
-    family: str = ""           # fan: "left" (u - c = xi) or "right" (u + c = xi)
-    x0: float = np.nan         # fan origin
+    family: str = ""  # fan: "left" (u - c = xi) or "right" (u + c = xi)
+    x0: float = np.nan  # fan origin
     t0: float = np.nan
-    rho_a: float = np.nan      # fan: the state ahead of its head
+    rho_a: float = np.nan  # fan: the state ahead of its head
     u_a: float = np.nan
 
 
@@ -51,6 +60,7 @@ class Plateau:
     kind: "plateau" (constant state) or "fan" (rho, u, p NaN; see the sampler).
     disturbed: the state differs from the layer's initial one (a wave has passed).
     """
+
     region: int
     index: int
     material: str
@@ -83,8 +93,15 @@ class WavePattern:
     impact if it comes later (a flyer crossing a gap): the scale of p.
     """
 
-    def __init__(self, scene: Scene, epochs: list, valid_until: float, reason: str,
-                 events: list, impact_pressure: float):
+    def __init__(
+        self,
+        scene: Scene,
+        epochs: list,
+        valid_until: float,
+        reason: str,
+        events: list,
+        impact_pressure: float,
+    ):
         self.scene = scene
         self.epochs = epochs
         self.valid_until = valid_until
@@ -96,9 +113,11 @@ class WavePattern:
         if t < 0:
             raise ValueError(f"t = {t} < 0")
         if t > self.valid_until * (1 + 1e-12):
-            raise ValueError(f"the chained solution of scene {self.scene.name!r} is exact only "
-                             f"until t = {self.valid_until:.6g} ({self.reason}); t = {t} is "
-                             "later: use exact_solution (it switches to the reference)")
+            raise ValueError(
+                f"the chained solution of scene {self.scene.name!r} is exact only "
+                f"until t = {self.valid_until:.6g} ({self.reason}); t = {t} is "
+                "later: use exact_solution (it switches to the reference)"
+            )
         times = [e.t for e in self.epochs]
         return self.epochs[int(np.searchsorted(times, t, side="right")) - 1]
 
@@ -116,37 +135,76 @@ class WavePattern:
             if not xb > xa:
                 continue
             layer = self.scene.layers[reg.layer]
-            disturbed = (reg.kind == "fan" or abs(reg.p) > ZERO_STRENGTH
-                         or abs(reg.u - layer.u) > ZERO_STRENGTH * max(1.0, abs(layer.u)))
-            out.append(Plateau(reg.id, len(out), reg.material, reg.layer, float(xa), float(xb),
-                               reg.rho, reg.u, reg.p, epoch.fronts[j - 1].kind,
-                               epoch.fronts[j].kind, reg.kind, bool(disturbed)))
+            disturbed = (
+                reg.kind == "fan"
+                or abs(reg.p) > ZERO_STRENGTH
+                or abs(reg.u - layer.u) > ZERO_STRENGTH * max(1.0, abs(layer.u))
+            )
+            out.append(
+                Plateau(
+                    reg.id,
+                    len(out),
+                    reg.material,
+                    reg.layer,
+                    float(xa),
+                    float(xb),
+                    reg.rho,
+                    reg.u,
+                    reg.p,
+                    epoch.fronts[j - 1].kind,
+                    epoch.fronts[j].kind,
+                    reg.kind,
+                    bool(disturbed),
+                )
+            )
         return out
 
     def fronts(self, t: float) -> list[dict]:
         """The fronts at time t: kind, family, x, speed, and the regions on each side."""
         epoch = self._epoch(t)
         xf = self._front_positions(epoch, t)
-        return [{"kind": f.kind, "family": f.family, "x": float(x), "speed": f.speed,
-                 "left": epoch.regions[j], "right": epoch.regions[j + 1]}
-                for j, (f, x) in enumerate(zip(epoch.fronts, xf))]
+        return [
+            {
+                "kind": f.kind,
+                "family": f.family,
+                "x": float(x),
+                "speed": f.speed,
+                "left": epoch.regions[j],
+                "right": epoch.regions[j + 1],
+            }
+            for j, (f, x) in enumerate(zip(epoch.fronts, xf))
+        ]
 
     def contacts(self, t: float) -> list[dict]:
-        return [_contact_record(fr["x"], fr["left"], fr["right"])
-                for fr in self.fronts(t) if fr["kind"] == "contact"]
+        return [
+            _contact_record(fr["x"], fr["left"], fr["right"])
+            for fr in self.fronts(t)
+            if fr["kind"] == "contact"
+        ]
 
     def shocks(self, t: float) -> list[dict]:
         out = []
         for fr in self.fronts(t):
             if fr["kind"] != "shock":
                 continue
-            up, down = ((fr["left"], fr["right"]) if fr["family"] == "left"
-                        else (fr["right"], fr["left"]))
-            out.append({"x": fr["x"], "family": fr["family"], "speed": fr["speed"],
-                        "layer": up.layer, "material": up.material,
-                        "rho_left": fr["left"].rho, "rho_right": fr["right"].rho,
-                        "p_left": fr["left"].p, "p_right": fr["right"].p,
-                        "upstream_rho": up.rho, "downstream_rho": down.rho})
+            up, down = (
+                (fr["left"], fr["right"]) if fr["family"] == "left" else (fr["right"], fr["left"])
+            )
+            out.append(
+                {
+                    "x": fr["x"],
+                    "family": fr["family"],
+                    "speed": fr["speed"],
+                    "layer": up.layer,
+                    "material": up.material,
+                    "rho_left": fr["left"].rho,
+                    "rho_right": fr["right"].rho,
+                    "p_left": fr["left"].p,
+                    "p_right": fr["right"].p,
+                    "upstream_rho": up.rho,
+                    "downstream_rho": down.rho,
+                }
+            )
         return out
 
     def sample(self, x, t: float, layer=None) -> dict:
@@ -177,17 +235,24 @@ class WavePattern:
 
 
 def _contact_record(x, left: _Region, right: _Region) -> dict:
-    return {"x": float(x), "left_layer": left.layer, "right_layer": right.layer,
-            "left_material": left.material, "right_material": right.material,
-            "p": 0.5 * (left.p + right.p), "u": 0.5 * (left.u + right.u),
-            "rho_left": left.rho, "rho_right": right.rho}
+    return {
+        "x": float(x),
+        "left_layer": left.layer,
+        "right_layer": right.layer,
+        "left_material": left.material,
+        "right_material": right.material,
+        "p": 0.5 * (left.p + right.p),
+        "u": 0.5 * (left.u + right.u),
+        "rho_left": left.rho,
+        "rho_right": right.rho,
+    }
 
 
-def _sample_regions(scene: Scene, regions: list, idx: np.ndarray, x: np.ndarray,
-                    t: float) -> dict:
+def _sample_regions(scene: Scene, regions: list, idx: np.ndarray, x: np.ndarray, t: float) -> dict:
     names = scene.material_names
-    table = np.array([[r.rho, r.u, r.p, names.index(r.material) if r.material else -1]
-                      for r in regions])
+    table = np.array(
+        [[r.rho, r.u, r.p, names.index(r.material) if r.material else -1] for r in regions]
+    )
     rho, u, p = (table[idx, j].copy() for j in range(3))
     material = table[idx, 3].astype(np.int32)
     for j, reg in enumerate(regions):
@@ -210,8 +275,13 @@ def _sample_regions(scene: Scene, regions: list, idx: np.ndarray, x: np.ndarray,
 _PATTERN_CACHE: dict = {}
 
 
-def wave_pattern(scene: Scene | str, *, max_events: int = 10000, horizon: float = 1e6,
-                 min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION) -> WavePattern:
+def wave_pattern(
+    scene: Scene | str,
+    *,
+    max_events: int = 10000,
+    horizon: float = 1e6,
+    min_density_fraction: float = DEFAULT_MIN_DENSITY_FRACTION,
+) -> WavePattern:
     """Chain Riemann problems through the layers of a scene (cached per scene).
 
     Start: constant layers (rho = rho0, p = 0, their u) bounded by contacts, free surfaces
@@ -235,10 +305,9 @@ def wave_pattern(scene: Scene | str, *, max_events: int = 10000, horizon: float 
     return pattern
 
 
-def _build_pattern(scene: Scene, max_events: int, horizon: float,
-                   floor: float) -> WavePattern:
+def _build_pattern(scene: Scene, max_events: int, horizon: float, floor: float) -> WavePattern:
     ids = iter(range(1 << 60))
-    vac = lambda: _Region(next(ids), "vacuum")                       # noqa: E731
+    vac = lambda: _Region(next(ids), "vacuum")  # noqa: E731
     regions, fronts = [vac()], []
     for k, layer in enumerate(scene.layers):
         x0, x1 = layer.x
@@ -252,8 +321,17 @@ def _build_pattern(scene: Scene, max_events: int, horizon: float,
                 fronts.append(_Front("contact", x0, 0.0, 0.5 * (layer.u + scene.layers[k - 1].u)))
         else:
             fronts.append(_Front("free surface", x0, 0.0, layer.u))
-        regions.append(_Region(next(ids), "plateau", layer.material, k,
-                               scene.materials[layer.material].rho0, layer.u, 0.0))
+        regions.append(
+            _Region(
+                next(ids),
+                "plateau",
+                layer.material,
+                k,
+                scene.materials[layer.material].rho0,
+                layer.u,
+                0.0,
+            )
+        )
     fronts.append(_Front("free surface", scene.layers[-1].x[1], 0.0, scene.layers[-1].u))
     regions.append(vac())
 
@@ -264,11 +342,12 @@ def _build_pattern(scene: Scene, max_events: int, horizon: float,
         f = fronts[j]
         sol, new_f, new_r = _resolve(scene, regions[j], regions[j + 1], f.x0, 0.0, ids, floor)
         impact_pressure = max(impact_pressure, abs(sol.p_star))
-        fronts[j:j + 1] = new_f
-        regions[j:j + 2] = new_r
+        fronts[j : j + 1] = new_f
+        regions[j : j + 2] = new_r
         if len(new_f) > 1:
-            events.append({"t": 0.0, "x": f.x0, "what": f"impact at the {f.kind}: "
-                           + _describe(sol)})
+            events.append(
+                {"t": 0.0, "x": f.x0, "what": f"impact at the {f.kind}: " + _describe(sol)}
+            )
     epochs = [_Epoch(0.0, list(fronts), list(regions))]
     valid_until, reason = np.inf, "no fan ever meets another front"
     t_now = 0.0
@@ -292,27 +371,32 @@ def _build_pattern(scene: Scene, max_events: int, horizon: float,
                 clusters[-1][1] = j + 1
             else:
                 clusters.append([j, j + 1])
-        fan_hit = [(i, j) for i, j in clusters
-                   if any(fronts[q].kind.startswith("rarefaction") for q in range(i, j + 1))]
+        fan_hit = [
+            (i, j)
+            for i, j in clusters
+            if any(fronts[q].kind.startswith("rarefaction") for q in range(i, j + 1))
+        ]
         if fan_hit:
             i, j = fan_hit[0]
             kinds = " and ".join(f"{fronts[q].kind}" for q in range(i, j + 1))
             valid_until = t_e
-            reason = (f"a rarefaction fan interacts ({kinds} meet at x = "
-                      f"{fronts[i].x(t_e):.6g}, t = {t_e:.6g})")
+            reason = (
+                f"a rarefaction fan interacts ({kinds} meet at x = "
+                f"{fronts[i].x(t_e):.6g}, t = {t_e:.6g})"
+            )
             break
         try:
             for i, j in reversed(clusters):
-                inner = regions[i + 1:j + 1]
+                inner = regions[i + 1 : j + 1]
                 L, R = regions[i], regions[j + 1]
                 _check_cluster(inner, L, R, t_e)
                 x_e = float(np.mean([fronts[q].x(t_e) for q in range(i, j + 1)]))
                 what = " and ".join(fronts[q].kind for q in range(i, j + 1))
                 sol, new_f, new_r = _resolve(scene, L, R, x_e, t_e, ids, floor)
-                if impact_pressure == 0.0:         # the first impact comes after a gap closes
+                if impact_pressure == 0.0:  # the first impact comes after a gap closes
                     impact_pressure = abs(sol.p_star)
-                fronts[i:j + 1] = new_f
-                regions[i:j + 2] = new_r
+                fronts[i : j + 1] = new_f
+                regions[i : j + 2] = new_r
                 events.append({"t": t_e, "x": x_e, "what": f"{what} meet: {_describe(sol)}"})
         except CavitationError as err:
             valid_until, reason = t_e, f"cavitation at t = {t_e:.6g}: {err}"
@@ -339,6 +423,7 @@ def _resolve(scene: Scene, L: _Region, R: _Region, x: float, t: float, ids, floo
     Returns (solution, fronts, regions) with regions = [L, ..., R] (len(fronts) + 1).
     A zero-strength wave adds nothing: the outer region bounds the contact directly.
     """
+
     def state(reg):
         if reg.kind == "vacuum":
             return None
@@ -348,13 +433,15 @@ def _resolve(scene: Scene, L: _Region, R: _Region, x: float, t: float, ids, floo
     sol = riemann(state(L), state(R), min_density_fraction=floor)
     left_part_f, left_part_r = [], []
     if L.kind != "vacuum":
-        star = _Region(next(ids), "plateau", L.material, L.layer, sol.rho_star_left,
-                       sol.u_star, sol.p_star)
+        star = _Region(
+            next(ids), "plateau", L.material, L.layer, sol.rho_star_left, sol.u_star, sol.p_star
+        )
         left_part_f, left_part_r = _wave_fronts(sol.left_wave, L, star, x, t, ids)
     right_part_f, right_part_r = [], []
     if R.kind != "vacuum":
-        star = _Region(next(ids), "plateau", R.material, R.layer, sol.rho_star_right,
-                       sol.u_star, sol.p_star)
+        star = _Region(
+            next(ids), "plateau", R.material, R.layer, sol.rho_star_right, sol.u_star, sol.p_star
+        )
         right_part_f, right_part_r = _wave_fronts(sol.right_wave, R, star, x, t, ids)
         right_part_f, right_part_r = right_part_f[::-1], right_part_r[::-1]
     # left_part_r = [L, ..., starL]; right_part_r = [starR, ..., R]
@@ -384,11 +471,24 @@ def _wave_fronts(wave: Wave, outer: _Region, star: _Region, x, t, ids):
         return [], [outer]
     if wave.kind == "shock":
         return [_Front("shock", x, t, wave.speed, wave.family)], [outer, star]
-    fan = _Region(next(ids), "fan", outer.material, outer.layer, family=wave.family,
-                  x0=x, t0=t, rho_a=outer.rho, u_a=outer.u)
-    return ([_Front("rarefaction head", x, t, wave.head, wave.family),
-             _Front("rarefaction tail", x, t, wave.tail, wave.family)],
-            [outer, fan, star])
+    fan = _Region(
+        next(ids),
+        "fan",
+        outer.material,
+        outer.layer,
+        family=wave.family,
+        x0=x,
+        t0=t,
+        rho_a=outer.rho,
+        u_a=outer.u,
+    )
+    return (
+        [
+            _Front("rarefaction head", x, t, wave.head, wave.family),
+            _Front("rarefaction tail", x, t, wave.tail, wave.family),
+        ],
+        [outer, fan, star],
+    )
 
 
 def _describe(sol: RiemannSolution) -> str:

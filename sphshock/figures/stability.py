@@ -9,37 +9,58 @@ import numpy as np
 import pandas as pd
 
 from sphshock.studies.grid import AXES
-
 from sphshock.studies.stability import CATEGORIES, COLORS, MAIN_AXES, answer_lines
 
 
-def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
-                         n_per_length: int | None = None) -> Path:
+def stability_map_figure(
+    table: pd.DataFrame, lim: pd.DataFrame, path, n_per_length: int | None = None
+) -> Path:
     """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
     other resolutions below, for the Ca ratios run there); cells coloured by category,
     unstable cells with the time the run stopped."""
     from sphshock.figures.style import legend_below, pyplot, save_figure
+
     plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
+
     n_map = int(n_per_length or table["n_per_length"].value_counts().idxmax())
     extra = [a for a in AXES if a not in MAIN_AXES and a in table and table[a].nunique() > 1]
-    table = table.assign(layout=[", ".join(str(v) for v in values) for values in
-                                 zip(*(table[a] for a in ["layout", *extra]))])
-    lim = lim.assign(layout=[", ".join(str(v) for v in values) for values in
-                             zip(*(lim[a] for a in ["layout", *extra]))])
+    table = table.assign(
+        layout=[
+            ", ".join(str(v) for v in values)
+            for values in zip(*(table[a] for a in ["layout", *extra]))
+        ]
+    )
+    lim = lim.assign(
+        layout=[
+            ", ".join(str(v) for v in values)
+            for values in zip(*(lim[a] for a in ["layout", *extra]))
+        ]
+    )
     layouts = list(dict.fromkeys(table["layout"]))
     alphas = sorted(table["alpha_rho"].unique())
     ratios = sorted(table["density_ratio"].unique())
-    rows = [(n_map, c) for c in sorted(table.loc[table["n_per_length"] == n_map,
-                                                 "Ca_ratio"].unique(), reverse=True)]
-    rows += sorted({(int(n), c) for n, c in zip(table["n_per_length"], table["Ca_ratio"])
-                    if n != n_map}, key=lambda r: (r[0], -r[1]))
+    rows = [
+        (n_map, c)
+        for c in sorted(
+            table.loc[table["n_per_length"] == n_map, "Ca_ratio"].unique(), reverse=True
+        )
+    ]
+    rows += sorted(
+        {(int(n), c) for n, c in zip(table["n_per_length"], table["Ca_ratio"]) if n != n_map},
+        key=lambda r: (r[0], -r[1]),
+    )
     names = ["not run", *CATEGORIES]
     cmap = ListedColormap([COLORS[n] for n in names])
-    fig, axes = plt.subplots(len(layouts), len(alphas), squeeze=False, sharex=True, sharey=True,
-                             figsize=(2.6 * len(alphas) + 1.6, 0.42 * len(rows) * len(layouts)
-                                      + 2.4))
+    fig, axes = plt.subplots(
+        len(layouts),
+        len(alphas),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        figsize=(2.6 * len(alphas) + 1.6, 0.42 * len(rows) * len(layouts) + 2.4),
+    )
     index = table.set_index(["layout", "n_per_length", "Ca_ratio", "alpha_rho", "density_ratio"])
     for r, layout in enumerate(layouts):
         for c, alpha in enumerate(alphas):
@@ -53,11 +74,19 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
                     case = index.loc[key]
                     grid[i, j] = names.index(case["category"])
                     if case["category"] == "unstable":
-                        ax.text(j, i, f"{case['failure_time']:.2f}", ha="center", va="center",
-                                fontsize=6, color="white")
+                        ax.text(
+                            j,
+                            i,
+                            f"{case['failure_time']:.2f}",
+                            ha="center",
+                            va="center",
+                            fontsize=6,
+                            color="white",
+                        )
                     elif case["category"] == "inaccurate":
-                        text = (f"{100 * case['error']:.0f}%" if case["error"] < 10
-                                else f">{1000:d}%")
+                        text = (
+                            f"{100 * case['error']:.0f}%" if case["error"] < 10 else f">{1000:d}%"
+                        )
                         ax.text(j, i, text, ha="center", va="center", fontsize=6)
             ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5, aspect="auto")
             if n_map in index.index.get_level_values("n_per_length"):
@@ -65,22 +94,33 @@ def stability_map_figure(table: pd.DataFrame, lim: pd.DataFrame, path,
             ax.set_xticks(range(len(ratios)))
             ax.set_xticklabels([f"{d:g}" for d in ratios], rotation=60, fontsize=7)
             ax.set_yticks(range(len(rows)))
-            ax.set_yticklabels([f"Ca {ca:g}" + ("" if n == n_map else f", n {n}")
-                                for n, ca in rows], fontsize=7)
+            ax.set_yticklabels(
+                [f"Ca {ca:g}" + ("" if n == n_map else f", n {n}") for n, ca in rows], fontsize=7
+            )
             ax.set_title(f"{layout}, alpha_rho = {alpha:g}", fontsize=9)
             if r == len(layouts) - 1:
                 ax.set_xlabel("density ratio rho0(beta)/rho0(alpha)", fontsize=8)
         axes[r, 0].set_ylabel("Ca ratio of beta", fontsize=8)
     threshold = table.attrs.get("threshold", np.nan)
     measure = table.attrs.get("measure", "")
-    answer = [line.strip() for line in answer_lines(lim)[:1 + len(alphas)]]
-    fig.suptitle(f"Stability map, n_per_length = {n_map} (rows below the line: other "
-                 "resolutions)\n" + "\n".join(answer[1:]), fontsize=8)
-    legend_below(fig, [
-        Patch(color=COLORS["stable"], label="stable"),
-        Patch(color=COLORS["inaccurate"], label=f"completed, {measure} > {threshold:g} "
-                                                "(number: the error)"),
-        Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
-        Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
-        Patch(color=COLORS["not run"], label="not run")], ncol=3)
+    answer = [line.strip() for line in answer_lines(lim)[: 1 + len(alphas)]]
+    fig.suptitle(
+        f"Stability map, n_per_length = {n_map} (rows below the line: other "
+        "resolutions)\n" + "\n".join(answer[1:]),
+        fontsize=8,
+    )
+    legend_below(
+        fig,
+        [
+            Patch(color=COLORS["stable"], label="stable"),
+            Patch(
+                color=COLORS["inaccurate"],
+                label=f"completed, {measure} > {threshold:g} (number: the error)",
+            ),
+            Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
+            Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
+            Patch(color=COLORS["not run"], label="not run"),
+        ],
+        ncol=3,
+    )
     return save_figure(fig, path)

@@ -28,8 +28,10 @@ def pyplot():
         if not writable:
             os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="mpl-")
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -59,9 +61,10 @@ def legend_below(fig, handles, labels=None, ncol: int = 2, top: float = 1.0) -> 
 def plain_log_axes(ax, n_ticks=None) -> None:
     """Log axes labelled at the decades only (and at `n_ticks` on x, written plainly)."""
     from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
     for axis, (low, high) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
         if axis.get_scale() == "log" and low > 0 and high / low > 10:
-            axis.set_minor_formatter(NullFormatter())       # decades are labelled
+            axis.set_minor_formatter(NullFormatter())  # decades are labelled
         else:
             axis.set_tick_params(which="minor", labelsize=7)
     if n_ticks is not None:

@@ -25,11 +25,17 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from sphshock.analysis.selection import (
+    BEST_BY,
+    MIN_PLATEAU_PARTICLES,
+    default_measures,
+    one_form,
+    worst_over_table,
+)
 from sphshock.io import read_netcdf
-from .style import legend_below, pyplot, save_figure
-from sphshock.analysis.selection import (BEST_BY, MIN_PLATEAU_PARTICLES, default_measures, one_form,
-                                        worst_over_table)
 from sphshock.studies.grid import AXES, parse_stem
+
+from .style import legend_below, pyplot, save_figure
 
 ND = "non-dimensional"
 UNSTABLE_COLOR = "#c0392b"
@@ -58,6 +64,7 @@ def _label(ds, name) -> str:
 
 # --- errors against alpha_rho ----------------------------------------------------------------
 
+
 def _combinations(ds: xr.Dataset, selection: dict) -> list[tuple[float, float]]:
     """(Ca ratio, impedance ratio) pairs that have runs in the selection."""
     run = ds["completed"].sel(selection).transpose("Ca_ratio", "impedance_ratio", "alpha_rho")
@@ -69,14 +76,16 @@ def _combinations(ds: xr.Dataset, selection: dict) -> list[tuple[float, float]]:
 def _material_label(ca: float, z: float, short: bool = False) -> str:
     """beta's Ca ratio, impedance ratio and the density ratio that follows."""
     from sphshock.studies.grid import density_ratio
+
     d = density_ratio(ca, z)
     if short:
         return f"Ca {_fmt(ca)}, Z {_fmt(z)} (rho0 {_fmt(d)})"
     return f"Ca ratio {_fmt(ca)}, impedance ratio {_fmt(z)}\n(density ratio {_fmt(d)})"
 
 
-def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
-                        measures: list[str] | None = None) -> Path:
+def errors_vs_alpha_rho(
+    ds: xr.Dataset, layout: str, n_per_length: int, path, measures: list[str] | None = None
+) -> Path:
     ds = one_form(ds)
     plt = pyplot()
     measures = measures or default_measures(ds)
@@ -88,8 +97,9 @@ def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
         raise ValueError(f"no runs of layout {layout} at n_per_length {n_per_length}")
     ncols = min(3, len(combos))
     nrows = -(-len(combos) // ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.6 * nrows + 1.2),
-                             squeeze=False, sharex=True)
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(4.6 * ncols, 3.6 * nrows + 1.2), squeeze=False, sharex=True
+    )
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (ca, z) in enumerate(combos):
         ax = axes.flat[k]
@@ -108,17 +118,41 @@ def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
             stable = ok & (completed.values == 1)
             if name == best_by and stable.any():
                 best = np.nanargmin(np.where(stable, values, np.nan))
-                ax.plot(alpha[best], values[best], "*", ms=16, color=color, mec="k", zorder=5,
-                        label=f"best alpha_rho: smallest {name} of the completed runs")
+                ax.plot(
+                    alpha[best],
+                    values[best],
+                    "*",
+                    ms=16,
+                    color=color,
+                    mec="k",
+                    zorder=5,
+                    label=f"best alpha_rho: smallest {name} of the completed runs",
+                )
         unstable = ran & (completed.values == 0)
         for a in alpha[unstable]:
             ax.axvspan(a - 0.015, a + 0.015, color=UNSTABLE_COLOR, alpha=0.25, lw=0)
-            ax.text(a, 0.02, "unstable", color=UNSTABLE_COLOR, rotation=90, fontsize=7,
-                    ha="center", va="bottom", transform=ax.get_xaxis_transform())
+            ax.text(
+                a,
+                0.02,
+                "unstable",
+                color=UNSTABLE_COLOR,
+                rotation=90,
+                fontsize=7,
+                ha="center",
+                va="bottom",
+                transform=ax.get_xaxis_transform(),
+            )
         if not drawn:
-            ax.text(0.5, 0.5, "nothing to show: the runs stopped\nbefore the first output time",
-                    ha="center", va="center", transform=ax.transAxes, fontsize=8,
-                    color=UNSTABLE_COLOR)
+            ax.text(
+                0.5,
+                0.5,
+                "nothing to show: the runs stopped\nbefore the first output time",
+                ha="center",
+                va="center",
+                transform=ax.transAxes,
+                fontsize=8,
+                color=UNSTABLE_COLOR,
+            )
         ax.set_yscale("log")
         ax.tick_params(labelbottom=True)
         ax.set_xticks(alpha[ran])
@@ -129,7 +163,7 @@ def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
             ax.set_ylabel(f"relative error ({ND})")
         if k >= len(combos) - ncols:
             ax.set_xlabel(f"mass-flux strength alpha_rho ({ND})")
-    for ax in list(axes.flat)[len(combos):]:
+    for ax in list(axes.flat)[len(combos) :]:
         ax.set_visible(False)
     handles, labels = [], []
     for ax in axes.flat:
@@ -137,15 +171,19 @@ def errors_vs_alpha_rho(ds: xr.Dataset, layout: str, n_per_length: int, path,
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    fig.suptitle(f"Layout {layout}, {n_per_length} particles per unit length: errors against "
-                 "alpha_rho\neach point: the worst over all output times (plateau errors: over "
-                 f"the plateaus beside material interfaces with >= {MIN_PLATEAU_PARTICLES} "
-                 "particles); red band: the run became unstable", fontsize=10)
+    fig.suptitle(
+        f"Layout {layout}, {n_per_length} particles per unit length: errors against "
+        "alpha_rho\neach point: the worst over all output times (plateau errors: over "
+        f"the plateaus beside material interfaces with >= {MIN_PLATEAU_PARTICLES} "
+        "particles); red band: the run became unstable",
+        fontsize=10,
+    )
     legend_below(fig, handles, labels)
     return save_figure(fig, path)
 
 
 # --- errors and cost against resolution --------------------------------------------------------
+
 
 def resolution_groups(ds: xr.Dataset, min_resolutions: int = 3) -> list[dict]:
     """Points (layout, Ca ratio, impedance ratio, alpha_rho) run at several resolutions."""
@@ -161,8 +199,10 @@ def resolution_groups(ds: xr.Dataset, min_resolutions: int = 3) -> list[dict]:
 
 
 def _group_label(group: dict) -> str:
-    return (f"{group['layout']}, Ca ratio {_fmt(group['Ca_ratio'])}, impedance ratio "
-            f"{_fmt(group['impedance_ratio'])}, alpha_rho {_fmt(group['alpha_rho'])}")
+    return (
+        f"{group['layout']}, Ca ratio {_fmt(group['Ca_ratio'])}, impedance ratio "
+        f"{_fmt(group['impedance_ratio'])}, alpha_rho {_fmt(group['alpha_rho'])}"
+    )
 
 
 def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
@@ -176,24 +216,50 @@ def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
         ran = np.isfinite(point["completed"].values.astype(float))
         n = point["n_per_length"].values[ran]
         color = colors[k % len(colors)]
-        left.loglog(n, point["wall_seconds"].values[ran], "o-", color=color,
-                    label=f"solver time loop: {_group_label(group)}")
-        left.loglog(n, point["job_wall_seconds"].values[ran], "s--", color=color, alpha=0.6,
-                    label=f"whole job (benchmark): {_group_label(group)}")
-        right.semilogx(n, point["particle_steps_per_second"].values[ran] / 1e6, "o-",
-                       color=color, label=_group_label(group))
+        left.loglog(
+            n,
+            point["wall_seconds"].values[ran],
+            "o-",
+            color=color,
+            label=f"solver time loop: {_group_label(group)}",
+        )
+        left.loglog(
+            n,
+            point["job_wall_seconds"].values[ran],
+            "s--",
+            color=color,
+            alpha=0.6,
+            label=f"whole job (benchmark): {_group_label(group)}",
+        )
+        right.semilogx(
+            n,
+            point["particle_steps_per_second"].values[ran] / 1e6,
+            "o-",
+            color=color,
+            label=_group_label(group),
+        )
     if groups:
         point = ds.sel(groups[0])
         ran = np.isfinite(point["wall_seconds"].values)
         n = point["n_per_length"].values[ran]
         t = point["wall_seconds"].values[ran]
         if n.size:
-            left.loglog(n, t[-1] * (n / n[-1]) ** 2, ":", color="grey",
-                        label="slope 2 (particles x steps ~ n^2)")
+            left.loglog(
+                n,
+                t[-1] * (n / n[-1]) ** 2,
+                ":",
+                color="grey",
+                label="slope 2 (particles x steps ~ n^2)",
+            )
     if not groups:
         for ax in (left, right):
-            ax.text(0.5, 0.5, "no case was run at three or more resolutions", ha="center",
-                    transform=ax.transAxes)
+            ax.text(
+                0.5,
+                0.5,
+                "no case was run at three or more resolutions",
+                ha="center",
+                transform=ax.transAxes,
+            )
     left.set_xlabel("particles per unit length n_per_length")
     left.set_ylabel("wall time (s)")
     left.set_title("Cost of one case", fontsize=10)
@@ -217,8 +283,9 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
     groups = resolution_groups(ds)
     if not groups or not measures:
         raise ValueError("no cases at three or more resolutions, or no error variables")
-    fig, axes = plt.subplots(1, len(groups), figsize=(5.2 * len(groups), 4.6), squeeze=False,
-                             sharey=True)
+    fig, axes = plt.subplots(
+        1, len(groups), figsize=(5.2 * len(groups), 4.6), squeeze=False, sharey=True
+    )
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, group in zip(axes.flat, groups):
         point = ds.sel(group)
@@ -227,8 +294,9 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
         for m, name in enumerate(measures):
             values = worst_over_table(ds, name, group).values
             ok = ran & np.isfinite(values) & (values > 0)
-            ax.loglog(n[ok], values[ok], "o-", color=colors[m % len(colors)],
-                      label=_label(ds, name))
+            ax.loglog(
+                n[ok], values[ok], "o-", color=colors[m % len(colors)], label=_label(ds, name)
+            )
         first = worst_over_table(ds, measures[0], group).values
         ok = ran & np.isfinite(first) & (first > 0)
         if ok.sum() >= 2:
@@ -240,9 +308,12 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
     axes.flat[0].set_ylabel(f"relative error ({ND})")
     handles, labels = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
-    fig.suptitle("Errors against resolution: the worst over all output times (plateau errors: "
-                 f"over the plateaus beside material\ninterfaces with >= {MIN_PLATEAU_PARTICLES} "
-                 "particles); the dotted line falls like 1/n (first order)", fontsize=10)
+    fig.suptitle(
+        "Errors against resolution: the worst over all output times (plateau errors: "
+        f"over the plateaus beside material\ninterfaces with >= {MIN_PLATEAU_PARTICLES} "
+        "particles); the dotted line falls like 1/n (first order)",
+        fontsize=10,
+    )
     rows = -(-len(labels) // 2)
     fig.set_figheight(fig.get_figheight() + 0.25 * rows)
     fig.tight_layout(rect=(0, 0.25 * rows / fig.get_figheight(), 1, 1))
@@ -251,14 +322,17 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
 
 # --- stability ---------------------------------------------------------------------------------
 
+
 def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
     ds = one_form(ds)
     plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
+
     layouts = [str(v) for v in ds["layout"].values]
-    fig, axes = plt.subplots(1, len(layouts), figsize=(3.6 * len(layouts) + 1.5, 5.2),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(layouts), figsize=(3.6 * len(layouts) + 1.5, 5.2), squeeze=False
+    )
     cmap = ListedColormap(["#ececec", UNSTABLE_COLOR, "#27ae60"])
     for ax, layout in zip(axes.flat, layouts):
         selection = {"layout": layout, "n_per_length": n_per_length}
@@ -269,11 +343,12 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
             point = ds.sel({**selection, "Ca_ratio": ca, "impedance_ratio": z})
             status = point["completed"].values.astype(float)
             grid[row] = np.where(np.isnan(status), 0, np.where(status == 1, 2, 1))
-            for col, a in enumerate(alpha):
+            for col in range(len(alpha)):
                 if status[col] == 0:
                     t = float(point["failure_time"].values[col])
-                    ax.text(col, row, f"{t:.2g}", ha="center", va="center", fontsize=7,
-                            color="white")
+                    ax.text(
+                        col, row, f"{t:.2g}", ha="center", va="center", fontsize=7, color="white"
+                    )
         ax.imshow(grid, cmap=cmap, vmin=0, vmax=2, aspect="auto")
         ax.set_xticks(range(alpha.size))
         ax.set_xticklabels([_fmt(a) for a in alpha], fontsize=8)
@@ -282,12 +357,18 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
         ax.set_xlabel(f"alpha_rho ({ND})")
         ax.set_title(f"layout {layout}", fontsize=10)
     axes.flat[0].set_ylabel("inner material beta: Ca ratio, impedance ratio Z (density ratio)")
-    fig.legend(handles=[Patch(color="#27ae60", label="completed to t_end"),
-                        Patch(color=UNSTABLE_COLOR, label="unstable (number: the time it stopped)"),
-                        Patch(color="#ececec", label="not run")],
-               loc="lower center", ncol=3, fontsize=9, frameon=False)
-    fig.suptitle(f"Stability of each case at {n_per_length} particles per unit length",
-                 fontsize=11)
+    fig.legend(
+        handles=[
+            Patch(color="#27ae60", label="completed to t_end"),
+            Patch(color=UNSTABLE_COLOR, label="unstable (number: the time it stopped)"),
+            Patch(color="#ececec", label="not run"),
+        ],
+        loc="lower center",
+        ncol=3,
+        fontsize=9,
+        frameon=False,
+    )
+    fig.suptitle(f"Stability of each case at {n_per_length} particles per unit length", fontsize=11)
     fig.tight_layout(rect=(0, 0.06, 1, 1))
     return save_figure(fig, path)
 
@@ -304,15 +385,18 @@ def momentum_drift(run_paths: list, path) -> Path:
     """
     plt = pyplot()
     from matplotlib.lines import Line2D
-    runs = sorted(((parse_stem(p), p) for p in run_paths),
-                  key=lambda item: tuple(item[0][a] for a in AXES))
+
+    runs = sorted(
+        ((parse_stem(p), p) for p in run_paths), key=lambda item: tuple(item[0][a] for a in AXES)
+    )
     layouts = list(dict.fromkeys(params["layout"] for params, _ in runs))
     if not layouts:
         raise ValueError("no runs given")
     combos = sorted({(p["Ca_ratio"], p["impedance_ratio"]) for p, _ in runs})
     alphas = sorted({p["alpha_rho"] for p, _ in runs})
-    fig, axes = plt.subplots(1, len(layouts), figsize=(4.2 * len(layouts), 4.4), squeeze=False,
-                             sharey=True)
+    fig, axes = plt.subplots(
+        1, len(layouts), figsize=(4.2 * len(layouts), 4.4), squeeze=False, sharey=True
+    )
     colors = plt.get_cmap("tab10" if len(combos) <= 10 else "tab20").colors
     styles = ["-", "--", ":", "-."]
     largest, unstable = 0.0, 0
@@ -325,8 +409,9 @@ def momentum_drift(run_paths: list, path) -> Path:
             dm = ds["momentum_change_history"].values
             if dm.size:
                 largest = max(largest, float(np.nanmax(dm)))
-            color = colors[combos.index((params["Ca_ratio"], params["impedance_ratio"]))
-                           % len(colors)]
+            color = colors[
+                combos.index((params["Ca_ratio"], params["impedance_ratio"])) % len(colors)
+            ]
             style = styles[alphas.index(params["alpha_rho"]) % len(styles)]
             ax.semilogy(t, np.maximum(dm, FLOOR), style, color=color, lw=1.0, alpha=0.85)
             if ds.attrs.get("status") == "failed" and t.size:
@@ -338,19 +423,32 @@ def momentum_drift(run_paths: list, path) -> Path:
         ax.grid(True, which="major", alpha=0.3)
         ax.set_ylim(FLOOR / 2, max(1e-13, 10 * largest))
     axes.flat[0].set_ylabel(f"relative momentum change Delta M ({ND})")
-    handles = [Line2D([], [], color=colors[k % len(colors)], lw=3,
-                      label="beta: " + _material_label(c, z, short=True))
-               for k, (c, z) in enumerate(combos)]
-    handles += [Line2D([], [], color="k", ls=styles[k % len(styles)], label=f"alpha_rho {_fmt(a)}")
-                for k, a in enumerate(alphas)]
-    handles += [Line2D([], [], color="grey", ls=":", label="machine epsilon 2.2e-16"),
-                Line2D([], [], color="k", marker="x", ls="", label="run became unstable")]
+    handles = [
+        Line2D(
+            [],
+            [],
+            color=colors[k % len(colors)],
+            lw=3,
+            label="beta: " + _material_label(c, z, short=True),
+        )
+        for k, (c, z) in enumerate(combos)
+    ]
+    handles += [
+        Line2D([], [], color="k", ls=styles[k % len(styles)], label=f"alpha_rho {_fmt(a)}")
+        for k, a in enumerate(alphas)
+    ]
+    handles += [
+        Line2D([], [], color="grey", ls=":", label="machine epsilon 2.2e-16"),
+        Line2D([], [], color="k", marker="x", ls="", label="run became unstable"),
+    ]
     ncol = 4
     fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
-    fig.suptitle("Momentum conservation: Delta M(t) = |J(t) - J(0)| / |J(0)| with J = sum m u "
-                 f"(values below {FLOOR:g} drawn at {FLOOR:g})\n"
-                 f"{len(runs)} runs, {unstable} of them unstable; largest Delta M: {largest:.2g}",
-                 fontsize=10)
+    fig.suptitle(
+        "Momentum conservation: Delta M(t) = |J(t) - J(0)| / |J(0)| with J = sum m u "
+        f"(values below {FLOOR:g} drawn at {FLOOR:g})\n"
+        f"{len(runs)} runs, {unstable} of them unstable; largest Delta M: {largest:.2g}",
+        fontsize=10,
+    )
     rows = -(-len(handles) // ncol)
     fig.set_figheight(4.4 + 0.22 * rows)
     fig.tight_layout(rect=(0, 0.045 * rows * 4.4 / fig.get_figheight(), 1, 1))

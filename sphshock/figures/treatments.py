@@ -8,18 +8,20 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sphshock.sph.effects import FORM_MEANING
 from sphshock.scene import MASS_FLUX_FORMS
-
+from sphshock.sph.effects import FORM_MEANING
 from sphshock.studies.treatments import COST, MEANINGS, MEASURES
 
 FORM_COLORS = {"paper": "tab:blue", "volume": "tab:green", "delta": "tab:orange"}
 ALPHA_MARKERS = ["o", "s", "^", "D", "v", "P"]
 
 
-def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error",
-                                                              "oscillation", "l1_rho"),
-                          layouts: list[str] | None = None) -> Path:
+def work_precision_figure(
+    measures: pd.DataFrame,
+    path,
+    rows=("plateau_rho_error", "oscillation", "l1_rho"),
+    layouts: list[str] | None = None,
+) -> Path:
     """Error against cost for every treatment, one column per layout, one row per measure.
 
     Colour: the treatment; marker: its strength alpha_rho; the points of one (treatment,
@@ -28,13 +30,15 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
     """
     from sphshock.figures.style import legend_below, plain_log_axes, pyplot, save_figure
     from sphshock.figures.summary import ND
+
     plt = pyplot()
     from matplotlib.lines import Line2D
+
     layouts = layouts or list(dict.fromkeys(measures["layout"]))
     alphas = sorted(set(measures["alpha_rho"]))
-    fig, axes = plt.subplots(len(rows), len(layouts), figsize=(5.0 * len(layouts),
-                                                              3.2 * len(rows) + 1.8),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(rows), len(layouts), figsize=(5.0 * len(layouts), 3.2 * len(rows) + 1.8), squeeze=False
+    )
     for col, layout in enumerate(layouts):
         here = measures[measures["layout"] == layout]
         for row, name in enumerate(rows):
@@ -46,13 +50,25 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
                 color = FORM_COLORS.get(form, "k")
                 ax.loglog(ok[COST], ok[name], marker=marker, color=color, lw=1.2, ms=5)
                 bad = group[group["completed"] != 1]
-                ax.plot(bad[COST], np.full(len(bad), 0.97), "x", color=color, ms=7, mew=1.6,
-                        transform=ax.get_xaxis_transform())
+                ax.plot(
+                    bad[COST],
+                    np.full(len(bad), 0.97),
+                    "x",
+                    color=color,
+                    ms=7,
+                    mew=1.6,
+                    transform=ax.get_xaxis_transform(),
+                )
                 if len(ok) and row == 0:
                     last = ok.iloc[-1]
-                    ax.annotate(f"n={int(last['n_per_length'])}", (last[COST], last[name]),
-                                fontsize=7, textcoords="offset points", xytext=(3, 3),
-                                color=color)
+                    ax.annotate(
+                        f"n={int(last['n_per_length'])}",
+                        (last[COST], last[name]),
+                        fontsize=7,
+                        textcoords="offset points",
+                        xytext=(3, 3),
+                        color=color,
+                    )
             ax.grid(True, which="both", alpha=0.25)
             plain_log_axes(ax)
             ax.set_xlabel("CPU time of the run (s)")
@@ -60,18 +76,34 @@ def work_precision_figure(measures: pd.DataFrame, path, rows=("plateau_rho_error
                 ax.set_ylabel(f"{MEASURES[name][2]} ({ND})", fontsize=9)
             if row == 0:
                 n_range = sorted(set(here["n_per_length"]))
-                ax.set_title(f"layout {layout}\n(n_per_length {', '.join(map(str, n_range))})",
-                             fontsize=10)
-    handles = [Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3,
-                      label=f"{f}: {FORM_MEANING[f]}")
-               for f in MASS_FLUX_FORMS if f in set(measures["mass_flux_form"])]
-    handles += [Line2D([], [], color="grey", marker=ALPHA_MARKERS[k % len(ALPHA_MARKERS)],
-                       ls="", label=f"alpha_rho {a:g}") for k, a in enumerate(alphas)]
-    handles += [Line2D([], [], color="grey", marker="x", ls="",
-                       label="became unstable (at its CPU time)")]
+                ax.set_title(
+                    f"layout {layout}\n(n_per_length {', '.join(map(str, n_range))})", fontsize=10
+                )
+    handles = [
+        Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3, label=f"{f}: {FORM_MEANING[f]}")
+        for f in MASS_FLUX_FORMS
+        if f in set(measures["mass_flux_form"])
+    ]
+    handles += [
+        Line2D(
+            [],
+            [],
+            color="grey",
+            marker=ALPHA_MARKERS[k % len(ALPHA_MARKERS)],
+            ls="",
+            label=f"alpha_rho {a:g}",
+        )
+        for k, a in enumerate(alphas)
+    ]
+    handles += [
+        Line2D([], [], color="grey", marker="x", ls="", label="became unstable (at its CPU time)")
+    ]
     handles += [Line2D([], [], ls="", label=f"{MEASURES[r][2]}: {MEANINGS[r]}") for r in rows]
-    fig.suptitle("Interface treatments on the work-precision plane: error against cost "
-                 "(lower left is better; each line: one treatment and strength, resolution "
-                 "rising along it)", fontsize=10)
+    fig.suptitle(
+        "Interface treatments on the work-precision plane: error against cost "
+        "(lower left is better; each line: one treatment and strength, resolution "
+        "rising along it)",
+        fontsize=10,
+    )
     legend_below(fig, handles, top=0.97)
     return save_figure(fig, path)

@@ -16,9 +16,11 @@ from sphshock.scene import Scene
 EFFECTS = ("variable_h", "viscosity", "mass_flux")
 # The forms of the mass-flux effect (scene.MASS_FLUX_FORMS), each its own kernel switch
 # (compiled only when used).
-FORM_MEANING = {"paper": "the paper's eq. (23)",
-                "volume": "eq. (23) with rho relaxed to the particle spacing (no plateau bias)",
-                "delta": "delta-SPH density diffusion in pressure form (Antuono et al. 2010)"}
+FORM_MEANING = {
+    "paper": "the paper's eq. (23)",
+    "volume": "eq. (23) with rho relaxed to the particle spacing (no plateau bias)",
+    "delta": "delta-SPH density diffusion in pressure form (Antuono et al. 2010)",
+}
 
 
 @dataclass(frozen=True)
@@ -34,13 +36,16 @@ class EffectsPlan:
         numerics.omega decides): variable_h, viscosity, the term (23), the relaxation to
         the spacing density, and delta-SPH. The `volume` form is (23) plus the relaxation."""
         form = self.mass_flux_form if self.mass_flux else None
-        return {"variable_h": self.variable_h, "viscosity": self.viscosity,
-                "mass_flux": form in ("paper", "volume"),
-                "spacing_relaxation": form == "volume", "delta_diffusion": form == "delta"}
+        return {
+            "variable_h": self.variable_h,
+            "viscosity": self.viscosity,
+            "mass_flux": form in ("paper", "volume"),
+            "spacing_relaxation": form == "volume",
+            "delta_diffusion": form == "delta",
+        }
 
     def as_dict(self) -> dict:
-        plan = {name: {"on": getattr(self, name), "reason": self.reasons[name]}
-                for name in EFFECTS}
+        plan = {name: {"on": getattr(self, name), "reason": self.reasons[name]} for name in EFFECTS}
         if self.mass_flux:
             plan["mass_flux"]["form"] = self.mass_flux_form
         return plan
@@ -50,18 +55,24 @@ class EffectsPlan:
 
     def summary(self) -> str:
         """One readable block: effect, on/off, reason."""
-        lines = [f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  {self.reasons[name]}"
-                 for name in EFFECTS]
+        lines = [
+            f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  {self.reasons[name]}"
+            for name in EFFECTS
+        ]
         if self.mass_flux:
-            lines.append(f"  {'':<11}      form {self.mass_flux_form}: "
-                         f"{FORM_MEANING[self.mass_flux_form]}")
+            lines.append(
+                f"  {'':<11}      form {self.mass_flux_form}: {FORM_MEANING[self.mass_flux_form]}"
+            )
         return "\n".join(lines)
 
 
 def plan_effects(scene: Scene) -> EffectsPlan:
     decided, reasons = {}, {}
-    auto_rules = {"variable_h": _auto_variable_h, "viscosity": _auto_viscosity,
-                  "mass_flux": _auto_mass_flux}
+    auto_rules = {
+        "variable_h": _auto_variable_h,
+        "viscosity": _auto_viscosity,
+        "mass_flux": _auto_mass_flux,
+    }
     for name in EFFECTS:
         switch = getattr(scene.effects, name)
         if switch == "auto":
@@ -76,16 +87,22 @@ def plan_effects(scene: Scene) -> EffectsPlan:
 def _approaching_layers(scene: Scene) -> list[tuple[int, int]]:
     """Pairs of layers (k < l) whose matter approaches: u_k > u_l."""
     layers = scene.layers
-    return [(k, l) for k in range(len(layers)) for l in range(k + 1, len(layers))
-            if layers[k].u > layers[l].u]
+    return [
+        (k, m)
+        for k in range(len(layers))
+        for m in range(k + 1, len(layers))
+        if layers[k].u > layers[m].u
+    ]
 
 
 def _auto_viscosity(scene: Scene):
     pairs = _approaching_layers(scene)
     if pairs:
-        k, l = pairs[0]
-        return True, (f"layers {k} and {l} approach (u = {scene.layers[k].u:g} > "
-                      f"{scene.layers[l].u:g}): a compressive wave forms")
+        k, m = pairs[0]
+        return True, (
+            f"layers {k} and {m} approach (u = {scene.layers[k].u:g} > "
+            f"{scene.layers[m].u:g}): a compressive wave forms"
+        )
     return False, "no layers approach each other: no compressive wave"
 
 
@@ -101,8 +118,10 @@ def _auto_variable_h(scene: Scene):
     threshold = scene.effects.compression_threshold
     verdict = compression >= threshold
     word = "at or above" if verdict else "below"
-    return verdict, (f"predicted compression rho/rho0 - 1 = {compression:.3g} is {word} "
-                     f"effects.compression_threshold = {threshold:g}")
+    return verdict, (
+        f"predicted compression rho/rho0 - 1 = {compression:.3g} is {word} "
+        f"effects.compression_threshold = {threshold:g}"
+    )
 
 
 def predicted_compression(scene: Scene) -> float:
@@ -114,11 +133,14 @@ def predicted_compression(scene: Scene) -> float:
     from sphshock.exact.riemann import MaterialState, riemann
 
     largest = 0.0
-    for k, l in _approaching_layers(scene):
+    for k, m in _approaching_layers(scene):
         a = scene.materials[scene.layers[k].material]
-        b = scene.materials[scene.layers[l].material]
-        solution = riemann(MaterialState(a.rho0, a.Ca, a.rho0, scene.layers[k].u),
-                           MaterialState(b.rho0, b.Ca, b.rho0, scene.layers[l].u))
-        largest = max(largest, solution.rho_star_left / a.rho0 - 1,
-                      solution.rho_star_right / b.rho0 - 1)
+        b = scene.materials[scene.layers[m].material]
+        solution = riemann(
+            MaterialState(a.rho0, a.Ca, a.rho0, scene.layers[k].u),
+            MaterialState(b.rho0, b.Ca, b.rho0, scene.layers[m].u),
+        )
+        largest = max(
+            largest, solution.rho_star_left / a.rho0 - 1, solution.rho_star_right / b.rho0 - 1
+        )
     return largest

@@ -19,8 +19,14 @@ from numba import njit
 ON = (1,)
 OFF = ()
 # The compile-time switches, in the order `compute_rates` and `advance` take them last.
-SWITCHES = ("variable_h", "viscosity", "mass_flux", "spacing_relaxation", "delta_diffusion",
-            "omega_volume")
+SWITCHES = (
+    "variable_h",
+    "viscosity",
+    "mass_flux",
+    "spacing_relaxation",
+    "delta_diffusion",
+    "omega_volume",
+)
 
 SQRT_PI = math.sqrt(math.pi)
 INV_SQRT_PI = 1.0 / SQRT_PI
@@ -31,9 +37,12 @@ STATUS_NONFINITE = 1
 STATUS_RHO = 2
 STATUS_H = 3
 STATUS_ORDER = 4
-STATUS_NAMES = {STATUS_NONFINITE: "non-finite value", STATUS_RHO: "density rho <= 0",
-                STATUS_H: "smoothing length h <= 0",
-                STATUS_ORDER: "particle order in x lost (x[i+1] <= x[i])"}
+STATUS_NAMES = {
+    STATUS_NONFINITE: "non-finite value",
+    STATUS_RHO: "density rho <= 0",
+    STATUS_H: "smoothing length h <= 0",
+    STATUS_ORDER: "particle order in x lost (x[i+1] <= x[i])",
+}
 
 
 def switch_flags(switches: dict) -> tuple:
@@ -56,7 +65,7 @@ def gaussian(r, h):
 
 # exp(x) = 2^k exp(r), x = k ln 2 + r, |r| <= ln(2)/2, for `exp_neg`
 LOG2_E = 1.4426950408889634
-LN2_HI = 0.693147180369123816490          # ln 2 split so that k * LN2_HI is exact
+LN2_HI = 0.693147180369123816490  # ln 2 split so that k * LN2_HI is exact
 LN2_LO = 1.90821492927058770002e-10
 # Taylor coefficients 1/12!, ..., 1/2!, 1, 1 of exp(r): truncation error < 2e-16 on |r| <= ln(2)/2
 EXP_TAYLOR = tuple(1.0 / math.factorial(k) for k in range(12, -1, -1))
@@ -70,8 +79,12 @@ def new_work_arrays(n: int) -> tuple:
 def new_pair_buffers(n: int, capacity: int) -> tuple:
     """The pair buffers `build_pairs` fills, for n particles and up to `capacity` pairs:
     (pair_start, pair_j, q_i^2, q_j^2, exp(-q_i^2), exp(-q_j^2), scratch)."""
-    return (np.empty(n + 1, np.int64), np.empty(capacity, np.int64),
-            *(np.empty(capacity) for _ in range(4)), np.empty(capacity, np.int64))
+    return (
+        np.empty(n + 1, np.int64),
+        np.empty(capacity, np.int64),
+        *(np.empty(capacity) for _ in range(4)),
+        np.empty(capacity, np.int64),
+    )
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})
@@ -87,7 +100,7 @@ def exp_neg(q2, out, scratch, count):
         for c in EXP_TAYLOR:
             value = value * r + c
         out[k] = value
-        scratch[k] = (np.int64(n) + 1023) << 52          # the bits of the double 2^n
+        scratch[k] = (np.int64(n) + 1023) << 52  # the bits of the double 2^n
     scale = scratch.view(np.float64)
     for k in range(count):
         out[k] *= scale[k]
@@ -138,7 +151,7 @@ def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h):
     exp_neg(q2j, ej, scratch, npairs)
     if len(variable_h):
         for i in range(n):
-            total = -weights[i]                           # the j = i term: q = 0
+            total = -weights[i]  # the j = i term: q = 0
             for k in range(pair_start[i], pair_start[i + 1]):
                 j = pair_j[k]
                 total += weights[j] * ei[k] * (2.0 * q2i[k] - 1.0)
@@ -172,9 +185,32 @@ def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
 
 
 @njit(cache=True, error_model="numpy")
-def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
-               grad_p, renorm, alpha_u, beta, alpha_rho, pairs, drho, du, viscosity,
-               mass_flux, delta_diffusion):
+def pair_rates(
+    x,
+    u,
+    p,
+    sound,
+    mass,
+    rho,
+    h,
+    inv_ca,
+    grad,
+    inv_rho,
+    vol,
+    cont,
+    p_omega,
+    grad_p,
+    renorm,
+    alpha_u,
+    beta,
+    alpha_rho,
+    pairs,
+    drho,
+    du,
+    viscosity,
+    mass_flux,
+    delta_diffusion,
+):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
     Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
@@ -201,8 +237,8 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
         for k in range(pair_start[i], pair_start[i + 1]):
             j = pair_j[k]
             r = x[j] - x[i]
-            dwi = r * grad[i] * ei[k]                 # dW_ij(h_i)/dx_i
-            dwj = r * grad[j] * ej[k]                 # dW_ij(h_j)/dx_i
+            dwi = r * grad[i] * ei[k]  # dW_ij(h_i)/dx_i
+            dwj = r * grad[j] * ej[k]  # dW_ij(h_j)/dx_i
             du_ij = u[i] - u[j]
             # (13): continuity with the Omega correction
             drho_i += cont[i] * vol[j] * du_ij * dwi
@@ -214,7 +250,7 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
             if len(viscosity) or len(mass_flux):
                 # r_ij * mean dW/dx_i, eq. (21): negative for every pair
                 rdw = -0.5 * (dwi + dwj)
-                w = -du_ij                            # w_ij = (u_i - u_j) r_ij
+                w = -du_ij  # w_ij = (u_i - u_j) r_ij
                 vsig = 0.5 * (sound[i] + sound[j] - beta * min(0.0, w))
                 if len(viscosity):
                     # (22): only approaching pairs (w_ij < 0), Monaghan (1997)
@@ -234,8 +270,14 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
                 # turned into a density rate by drho = Ca dp. Zero where p is linear in x,
                 # so a density jump at equal pressure stays put.
                 jump = p[j] - p[i] - 0.5 * (grad_p[i] + grad_p[j]) * r
-                b = alpha_rho * (h[i] + h[j]) * 0.25 * (sound[i] + sound[j]) * (
-                    grad[i] * ei[k] + grad[j] * ej[k]) * jump
+                b = (
+                    alpha_rho
+                    * (h[i] + h[j])
+                    * 0.25
+                    * (sound[i] + sound[j])
+                    * (grad[i] * ei[k] + grad[j] * ej[k])
+                    * jump
+                )
                 drho_i += vol[j] * b / inv_ca[i]
                 drho_j -= vol[i] * b / inv_ca[j]
             drho[j] += drho_j
@@ -245,9 +287,31 @@ def pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p
 
 
 @njit(cache=True, error_model="numpy")
-def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta,
-                  alpha_rho, pairs, work, drho, du, variable_h, viscosity, mass_flux,
-                  spacing_relaxation, delta_diffusion, omega_volume):
+def compute_rates(
+    x,
+    u,
+    rho,
+    h,
+    mass,
+    rho0,
+    inv_ca,
+    sound,
+    eta,
+    kappa,
+    alpha_u,
+    beta,
+    alpha_rho,
+    pairs,
+    work,
+    drho,
+    du,
+    variable_h,
+    viscosity,
+    mass_flux,
+    spacing_relaxation,
+    delta_diffusion,
+    omega_volume,
+):
     """h (eq. 11), p (eq. 15), Omega (eq. 12) and the rates, for one state.
 
     `pairs` = the buffers of `new_pair_buffers`; `work` = the arrays of `new_work_arrays`
@@ -281,12 +345,34 @@ def compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa, alpha_u, 
             omega[i] = 1.0
         cont[i] = rho[i] / omega[i]
         p_omega[i] = p[i] / omega[i]
-    pair_rates(x, u, p, sound, mass, rho, h, inv_ca, grad, inv_rho, vol, cont, p_omega,
-               grad_p, renorm, alpha_u, beta, alpha_rho, pairs, drho, du, viscosity, mass_flux,
-               delta_diffusion)
+    pair_rates(
+        x,
+        u,
+        p,
+        sound,
+        mass,
+        rho,
+        h,
+        inv_ca,
+        grad,
+        inv_rho,
+        vol,
+        cont,
+        p_omega,
+        grad_p,
+        renorm,
+        alpha_u,
+        beta,
+        alpha_rho,
+        pairs,
+        drho,
+        du,
+        viscosity,
+        mass_flux,
+        delta_diffusion,
+    )
     if len(spacing_relaxation):
-        relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance,
-                                 drho)
+        relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance, drho)
     return npairs
 
 
@@ -332,8 +418,12 @@ def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, di
 @njit(cache=True, error_model="numpy")
 def check_particle(x, rho, u, h, i):
     """The first stability criterion particle i violates (STATUS_OK when none)."""
-    if not (math.isfinite(x[i]) and math.isfinite(rho[i]) and math.isfinite(u[i])
-            and math.isfinite(h[i])):
+    if not (
+        math.isfinite(x[i])
+        and math.isfinite(rho[i])
+        and math.isfinite(u[i])
+        and math.isfinite(h[i])
+    ):
         return STATUS_NONFINITE
     if rho[i] <= 0.0:
         return STATUS_RHO
@@ -358,10 +448,38 @@ def state_is_valid(x, rho, u, h):
 
 
 @njit(cache=True, error_model="numpy")
-def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
-            mass, rho0, inv_ca, sound, eta, kappa, alpha_u, beta, alpha_rho,
-            pairs, work, rho, u, h, drho, du, variable_h, viscosity, mass_flux,
-            spacing_relaxation, delta_diffusion, omega_volume):
+def advance(
+    x,
+    rho_half,
+    u_half,
+    drho_prev,
+    du_prev,
+    dt_prev,
+    dt,
+    nsteps,
+    mass,
+    rho0,
+    inv_ca,
+    sound,
+    eta,
+    kappa,
+    alpha_u,
+    beta,
+    alpha_rho,
+    pairs,
+    work,
+    rho,
+    u,
+    h,
+    drho,
+    du,
+    variable_h,
+    viscosity,
+    mass_flux,
+    spacing_relaxation,
+    delta_diffusion,
+    omega_volume,
+):
     """`nsteps` leapfrog steps of eqs. (19c-f), in place.
 
     State on entry: x^k, (rho, u)^(k-1/2) and the rates of step k-1 taken with
@@ -385,10 +503,31 @@ def advance(x, rho_half, u_half, drho_prev, du_prev, dt_prev, dt, nsteps,
                 status = check_particle(x, rho, u, h, i)
                 if status != STATUS_OK:
                     return step, status, i
-        npairs = compute_rates(x, u, rho, h, mass, rho0, inv_ca, sound, eta, kappa,
-                               alpha_u, beta, alpha_rho, pairs, work, drho, du,
-                               variable_h, viscosity, mass_flux, spacing_relaxation,
-                               delta_diffusion, omega_volume)
+        npairs = compute_rates(
+            x,
+            u,
+            rho,
+            h,
+            mass,
+            rho0,
+            inv_ca,
+            sound,
+            eta,
+            kappa,
+            alpha_u,
+            beta,
+            alpha_rho,
+            pairs,
+            work,
+            drho,
+            du,
+            variable_h,
+            viscosity,
+            mass_flux,
+            spacing_relaxation,
+            delta_diffusion,
+            omega_volume,
+        )
         if npairs < 0:
             return step, -1, -1
         kick = 0.5 * (dt_prev + dt)

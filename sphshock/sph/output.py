@@ -15,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from sphshock.io import code_version
+
 from .solver import RunResult
 
 PARTICLE_VARIABLES = {
@@ -29,8 +30,10 @@ DIAGNOSTIC_VARIABLES = {
     "momentum_change": "relative momentum change |J(t) - J(0)| / |J(0)|, eq. (24)",
     "total_mass": "total mass",
     "energy": "mechanical energy E = sum m (u^2/2 + e(rho))",
-    "rho_min": "smallest density", "rho_max": "largest density",
-    "h_min": "smallest smoothing length", "h_max": "largest smoothing length",
+    "rho_min": "smallest density",
+    "rho_max": "largest density",
+    "h_min": "smallest smoothing length",
+    "h_max": "largest smoothing length",
 }
 
 
@@ -44,14 +47,23 @@ def run_dataset(result: RunResult) -> xr.Dataset:
     times = np.array(result.times, dtype=float)
     data = {}
     for name, long_name in PARTICLE_VARIABLES.items():
-        values = (np.array([s[name] for s in result.states]) if result.states
-                  else np.empty((0, particles.count)))
+        values = (
+            np.array([s[name] for s in result.states])
+            if result.states
+            else np.empty((0, particles.count))
+        )
         data[name] = (("time", "particle"), values, {"long_name": long_name, "units": "1"})
     data["mass"] = ("particle", particles.mass, {"long_name": "particle mass", "units": "1"})
-    data["material"] = ("particle", particles.material, {
-        "long_name": "material index", "units": "1",
-        "flag_values": np.arange(len(scene.material_names), dtype=np.int32),
-        "flag_meanings": " ".join(scene.material_names)})
+    data["material"] = (
+        "particle",
+        particles.material,
+        {
+            "long_name": "material index",
+            "units": "1",
+            "flag_values": np.arange(len(scene.material_names), dtype=np.int32),
+            "flag_meanings": " ".join(scene.material_names),
+        },
+    )
 
     j0 = result.output_diagnostics[0].momentum if result.output_diagnostics else 0.0
     for dim, records in (("time", result.output_diagnostics), ("step", result.history)):
@@ -63,15 +75,24 @@ def run_dataset(result: RunResult) -> xr.Dataset:
                 key = "mass" if name == "total_mass" else name
                 values = np.array([getattr(r, key) for r in records], dtype=float)
             data[name + suffix] = (dim, values, {"long_name": long_name, "units": "1"})
-    data["time_history"] = ("step", np.array([r.time for r in result.history], dtype=float),
-                            {"long_name": "time of the diagnostics sample", "units": "1"})
+    data["time_history"] = (
+        "step",
+        np.array([r.time for r in result.history], dtype=float),
+        {"long_name": "time of the diagnostics sample", "units": "1"},
+    )
 
     coords = {
         "time": ("time", times, {"long_name": "time", "units": "1"}),
-        "particle": ("particle", np.arange(particles.count),
-                     {"long_name": "particle index, ordered in x at t = 0", "units": "1"}),
-        "step": ("step", np.array([r.step for r in result.history], dtype=np.int64),
-                 {"long_name": "time step number", "units": "1"}),
+        "particle": (
+            "particle",
+            np.arange(particles.count),
+            {"long_name": "particle index, ordered in x at t = 0", "units": "1"},
+        ),
+        "step": (
+            "step",
+            np.array([r.step for r in result.history], dtype=np.int64),
+            {"long_name": "time step number", "units": "1"},
+        ),
     }
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(run_attributes(result))
@@ -89,12 +110,21 @@ def run_attributes(result: RunResult) -> dict:
         "code_version": code_version(),
         "scene_name": scene.name,
         "scene": scene.to_yaml(),
-        "settings": json.dumps({"dt": result.dt, "cfl_limit": scene.cfl_limit(),
-                                "n_per_length": scene.n_per_length, "t_end": scene.t_end,
-                                **num.model_dump()}),
+        "settings": json.dumps(
+            {
+                "dt": result.dt,
+                "cfl_limit": scene.cfl_limit(),
+                "n_per_length": scene.n_per_length,
+                "t_end": scene.t_end,
+                **num.model_dump(),
+            }
+        ),
         "effects": result.plan.to_json(),
-        "effects_used": " ".join(name + (f"({v['form']})" if "form" in v else "")
-                                 for name, v in result.plan.as_dict().items() if v["on"]),
+        "effects_used": " ".join(
+            name + (f"({v['form']})" if "form" in v else "")
+            for name, v in result.plan.as_dict().items()
+            if v["on"]
+        ),
         "material_names": ",".join(scene.material_names),
         "kernel": f"Gaussian, truncated at |x_ij| < kappa max(h_i, h_j), kappa = {num.kappa:g}",
         "dt": result.dt,
@@ -105,8 +135,9 @@ def run_attributes(result: RunResult) -> dict:
         "compile_seconds": result.compile_seconds,
         "peak_rss_mb": result.peak_rss_mb,
         "particle_steps_per_second": result.particle_steps_per_second,
-        "ns_per_particle_step": (1e9 / result.particle_steps_per_second
-                                 if result.particle_steps_per_second else 0.0),
+        "ns_per_particle_step": (
+            1e9 / result.particle_steps_per_second if result.particle_steps_per_second else 0.0
+        ),
         "status": "completed" if result.completed else "failed",
         "completed": int(result.completed),
         "failure_message": failure.get("message", ""),
@@ -117,5 +148,3 @@ def run_attributes(result: RunResult) -> dict:
         "python": platform.python_version(),
         "host": platform.node(),
     }
-
-

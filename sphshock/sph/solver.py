@@ -22,10 +22,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from sphshock import eos
+from sphshock.scene import Scene
 
 from . import kernels
 from .effects import EffectsPlan, plan_effects
-from sphshock.scene import Scene
 
 # Diagnostics are sampled every this many steps (plus at every output time).
 DIAGNOSTICS_EVERY = 50
@@ -38,11 +38,12 @@ PAIR_SLACK = 2.0
 @dataclass
 class Particles:
     """The initial particles of a scene (eq. 18): x_i = i / n_per_length."""
+
     x: np.ndarray
     u: np.ndarray
     rho: np.ndarray
     mass: np.ndarray
-    material: np.ndarray          # index into scene.material_names
+    material: np.ndarray  # index into scene.material_names
     rho0: np.ndarray
     Ca: np.ndarray
 
@@ -68,13 +69,21 @@ def make_particles(scene: Scene) -> Particles:
     material = np.concatenate(material)
     rho0 = np.array([scene.materials[n].rho0 for n in names])[material]
     Ca = np.array([scene.materials[n].Ca for n in names])[material]
-    return Particles(x=index * dx, u=np.concatenate(u), rho=rho0.copy(), mass=rho0 * dx,
-                     material=material, rho0=rho0, Ca=Ca)
+    return Particles(
+        x=index * dx,
+        u=np.concatenate(u),
+        rho=rho0.copy(),
+        mass=rho0 * dx,
+        material=material,
+        rho0=rho0,
+        Ca=Ca,
+    )
 
 
 @dataclass
 class Diagnostics:
     """Conserved and bounded quantities of one synchronised state."""
+
     time: float
     step: int
     momentum: float
@@ -92,16 +101,16 @@ class RunResult:
     plan: EffectsPlan
     particles: Particles
     dt: float
-    times: list = field(default_factory=list)           # output times reached
-    states: list = field(default_factory=list)          # dicts of x, u, rho, p, h
+    times: list = field(default_factory=list)  # output times reached
+    states: list = field(default_factory=list)  # dicts of x, u, rho, p, h
     output_diagnostics: list = field(default_factory=list)
-    history: list = field(default_factory=list)         # Diagnostics every few steps
+    history: list = field(default_factory=list)  # Diagnostics every few steps
     steps: int = 0
     wall_seconds: float = 0.0
     cpu_seconds: float = 0.0
     compile_seconds: float = 0.0
     peak_rss_mb: float = 0.0
-    failure: dict | None = None                         # None when the run completed
+    failure: dict | None = None  # None when the run completed
 
     @property
     def completed(self) -> bool:
@@ -146,8 +155,13 @@ class _State:
         rho = self.rho_half + half * self.drho_prev
         u = self.u_half + half * self.du_prev
         h = eta * self.mass / rho if plan.variable_h else self.h.copy()
-        return {"x": self.x.copy(), "u": u, "rho": rho, "h": h,
-                "p": eos.pressure(rho, self.rho0, 1.0 / self.inv_ca)}
+        return {
+            "x": self.x.copy(),
+            "u": u,
+            "rho": rho,
+            "h": h,
+            "p": eos.pressure(rho, self.rho0, 1.0 / self.inv_ca),
+        }
 
 
 def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None):
@@ -163,11 +177,25 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
     while True:
         pairs = kernels.new_pair_buffers(n, capacity)
         npairs = kernels.compute_rates(
-            np.asarray(x, float), np.asarray(u, float), np.asarray(rho, float), h,
-            np.asarray(mass, float), np.asarray(rho0, float), 1.0 / np.asarray(Ca, float),
-            eos.sound_speed(np.asarray(Ca, float)), numerics.eta, numerics.kappa,
-            numerics.alpha_u, numerics.beta, numerics.alpha_rho, pairs, work, drho, du,
-            *kernel_flags(plan, numerics))
+            np.asarray(x, float),
+            np.asarray(u, float),
+            np.asarray(rho, float),
+            h,
+            np.asarray(mass, float),
+            np.asarray(rho0, float),
+            1.0 / np.asarray(Ca, float),
+            eos.sound_speed(np.asarray(Ca, float)),
+            numerics.eta,
+            numerics.kappa,
+            numerics.alpha_u,
+            numerics.beta,
+            numerics.alpha_rho,
+            pairs,
+            work,
+            drho,
+            du,
+            *kernel_flags(plan, numerics),
+        )
         if npairs >= 0:
             return drho, du, work[1].copy()
         capacity *= 4
@@ -180,12 +208,21 @@ def kernel_flags(plan: EffectsPlan, numerics) -> tuple:
 
 def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
     m = particles.mass
-    energy = np.sum(m * (0.5 * state["u"] ** 2
-                         + eos.specific_energy(state["rho"], particles.rho0, particles.Ca)))
-    return Diagnostics(time=t, step=step, momentum=float(np.sum(m * state["u"])),
-                       mass=float(np.sum(m)), energy=float(energy),
-                       rho_min=float(state["rho"].min()), rho_max=float(state["rho"].max()),
-                       h_min=float(state["h"].min()), h_max=float(state["h"].max()))
+    energy = np.sum(
+        m
+        * (0.5 * state["u"] ** 2 + eos.specific_energy(state["rho"], particles.rho0, particles.Ca))
+    )
+    return Diagnostics(
+        time=t,
+        step=step,
+        momentum=float(np.sum(m * state["u"])),
+        mass=float(np.sum(m)),
+        energy=float(energy),
+        rho_min=float(state["rho"].min()),
+        rho_max=float(state["rho"].max()),
+        h_min=float(state["h"].min()),
+        h_max=float(state["h"].max()),
+    )
 
 
 def output_schedule(scene: Scene) -> list[float]:
@@ -230,9 +267,9 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
             result.history.append(sample)
             # the kernel checks each state before it takes a step from it; this checks the
             # state reached, so that no output (nor the last state, at t_end) goes unchecked
-            result.failure = (_state_failure(synced, particles, scene, t, step)
-                              or _conservation_failure(result.output_diagnostics[0], sample,
-                                                       scene))
+            result.failure = _state_failure(
+                synced, particles, scene, t, step
+            ) or _conservation_failure(result.output_diagnostics[0], sample, scene)
             if result.failure:
                 break
             report(t, scene.t_end, step, time.perf_counter() - wall0)
@@ -255,10 +292,28 @@ def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, in
     total = 0
     while True:
         steps, status, bad = kernels.advance(
-            state.x, state.rho_half, state.u_half, state.drho_prev, state.du_prev,
-            state.dt_prev, dt, nsteps - total, state.mass, state.rho0, state.inv_ca,
-            state.sound, *state.params, state.pairs, state.work, state.rho, state.u, state.h,
-            state.drho, state.du, *flags)
+            state.x,
+            state.rho_half,
+            state.u_half,
+            state.drho_prev,
+            state.du_prev,
+            state.dt_prev,
+            dt,
+            nsteps - total,
+            state.mass,
+            state.rho0,
+            state.inv_ca,
+            state.sound,
+            *state.params,
+            state.pairs,
+            state.work,
+            state.rho,
+            state.u,
+            state.h,
+            state.drho,
+            state.du,
+            *flags,
+        )
         total += steps
         if steps:
             state.dt_prev = dt
@@ -272,10 +327,17 @@ def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, 
     values = {"x": state.x[bad], "rho": state.rho[bad], "u": state.u[bad], "h": state.h[bad]}
     material = scene.material_names[particles.material[bad]]
     detail = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
-    message = (f"unstable at t = {t:.6g} (step {step}): {quantity} at particle {bad} "
-               f"(material {material}; {detail}); outputs up to the last good output time kept")
-    return {"time": float(t), "step": int(step), "particle": int(bad),
-            "criterion": quantity, "message": message}
+    message = (
+        f"unstable at t = {t:.6g} (step {step}): {quantity} at particle {bad} "
+        f"(material {material}; {detail}); outputs up to the last good output time kept"
+    )
+    return {
+        "time": float(t),
+        "step": int(step),
+        "particle": int(bad),
+        "criterion": quantity,
+        "message": message,
+    }
 
 
 def _state_failure(snapshot: dict, particles: Particles, scene: Scene, t, step) -> dict | None:
@@ -285,10 +347,15 @@ def _state_failure(snapshot: dict, particles: Particles, scene: Scene, t, step) 
     in the kernel's order: finite x, rho, u, h; rho > 0; h > 0; x_i > x_(i-1).
     """
     x, rho, u, h = (snapshot[k] for k in ("x", "rho", "u", "h"))
-    checks = [(kernels.STATUS_NONFINITE, ~(np.isfinite(x) & np.isfinite(rho) & np.isfinite(u)
-                                          & np.isfinite(h))),
-              (kernels.STATUS_RHO, ~(rho > 0.0)), (kernels.STATUS_H, ~(h > 0.0)),
-              (kernels.STATUS_ORDER, np.concatenate([[False], ~(x[1:] > x[:-1])]))]
+    checks = [
+        (
+            kernels.STATUS_NONFINITE,
+            ~(np.isfinite(x) & np.isfinite(rho) & np.isfinite(u) & np.isfinite(h)),
+        ),
+        (kernels.STATUS_RHO, ~(rho > 0.0)),
+        (kernels.STATUS_H, ~(h > 0.0)),
+        (kernels.STATUS_ORDER, np.concatenate([[False], ~(x[1:] > x[:-1])])),
+    ]
     broken = np.logical_or.reduce([bad for _, bad in checks])
     if not broken.any():
         return None
@@ -316,9 +383,14 @@ def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) ->
         criterion = f"mechanical energy rose by {rise:.3g} of E(0), above numerics.energy_tolerance"
     else:
         return None
-    return {"time": now.time, "step": now.step, "particle": -1, "criterion": criterion,
-            "message": f"unstable at t = {now.time:.6g} (step {now.step}): {criterion}; "
-                       "outputs up to the last good output time kept"}
+    return {
+        "time": now.time,
+        "step": now.step,
+        "particle": -1,
+        "criterion": criterion,
+        "message": f"unstable at t = {now.time:.6g} (step {now.step}): {criterion}; "
+        "outputs up to the last good output time kept",
+    }
 
 
 def _progress_printer(progress):
@@ -335,8 +407,11 @@ def _progress_printer(progress):
         last[0] = now
         fraction = t / t_end
         remaining = elapsed * (1 - fraction) / fraction if fraction > 0 else float("nan")
-        emit(f"sphshock: t = {t:.4g} / {t_end:g} ({100 * fraction:.0f}%), step {step}, "
-             f"{elapsed:.0f} s elapsed, about {remaining:.0f} s left")
+        emit(
+            f"sphshock: t = {t:.4g} / {t_end:g} ({100 * fraction:.0f}%), step {step}, "
+            f"{elapsed:.0f} s elapsed, about {remaining:.0f} s left"
+        )
+
     return report
 
 
@@ -355,11 +430,17 @@ def estimate_cost(scene: Scene, plan: EffectsPlan, calibration_steps: int = 30) 
     start = time.perf_counter()
     _advance(state, dt, calibration_steps, flags)
     seconds_per_step = (time.perf_counter() - start) / calibration_steps
-    steps = sum(max(0, math.ceil((b - a) / dt - 1e-9))
-                for a, b in zip([0.0, *output_schedule(scene)], output_schedule(scene)))
-    return {"particles": particles.count, "steps": steps, "dt": dt,
-            "ns_per_particle_step": 1e9 * seconds_per_step / particles.count,
-            "seconds": steps * seconds_per_step}
+    steps = sum(
+        max(0, math.ceil((b - a) / dt - 1e-9))
+        for a, b in zip([0.0, *output_schedule(scene)], output_schedule(scene))
+    )
+    return {
+        "particles": particles.count,
+        "steps": steps,
+        "dt": dt,
+        "ns_per_particle_step": 1e9 * seconds_per_step / particles.count,
+        "seconds": steps * seconds_per_step,
+    }
 
 
 # --- compilation --------------------------------------------------------------------
@@ -392,11 +473,20 @@ def warm_up(flags) -> float:
 
 def _tiny_run(flags) -> None:
     from sphshock.scene import scene_from_dict
-    tiny = scene_from_dict({
-        "name": "warm-up", "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
-        "layers": [{"material": "a", "x": [0.0, 0.1], "u": 1.0},
-                   {"material": "a", "x": [0.1, 0.2]}],
-        "n_per_length": 100, "t_end": 0.002, "numerics": {"dt": 1e-3}})
+
+    tiny = scene_from_dict(
+        {
+            "name": "warm-up",
+            "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
+            "layers": [
+                {"material": "a", "x": [0.0, 0.1], "u": 1.0},
+                {"material": "a", "x": [0.1, 0.2]},
+            ],
+            "n_per_length": 100,
+            "t_end": 0.002,
+            "numerics": {"dt": 1e-3},
+        }
+    )
     particles = make_particles(tiny)
     state = _State(particles, tiny)
     _advance(state, 1e-3, 2, flags)

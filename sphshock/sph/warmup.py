@@ -29,12 +29,16 @@ def warm_usual_kernels(out: str | Path | None = None, forms=("paper",)) -> dict:
     timings = {}
     start = time.perf_counter()
     for variable_h, viscosity, form in itertools.product(
-            (True, False), (True, False), (None, *forms)):
-        plan = EffectsPlan(variable_h, viscosity, form is not None, {},
-                           mass_flux_form=form or "paper")
-        name = (f"variable_h={'on' if variable_h else 'off'},"
-                f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}")
-        timings[name] = warm_up(kernel_flags(plan, Numerics()))    # the default numerics
+        (True, False), (True, False), (None, *forms)
+    ):
+        plan = EffectsPlan(
+            variable_h, viscosity, form is not None, {}, mass_flux_form=form or "paper"
+        )
+        name = (
+            f"variable_h={'on' if variable_h else 'off'},"
+            f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}"
+        )
+        timings[name] = warm_up(kernel_flags(plan, Numerics()))  # the default numerics
     if out:
         write_flag({"numba": numba.__version__, "variants": sorted(timings)}, out)
     return {"total_seconds": time.perf_counter() - start, "variants": timings}

@@ -38,8 +38,8 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-
 from sphshock.scene import SceneError
+
 from .grid import AXES, Case, Study, StudyError, digest, override_arguments, write_table
 from .summary import CASE_VARIABLES
 
@@ -47,7 +47,7 @@ from .summary import CASE_VARIABLES
 CURVE_AXES = ("n_per_length", "alpha_rho")
 
 SWITCHES = ("variable_h", "viscosity", "mass_flux")
-BASELINE = "none"                       # the effect run with every switch of the study on
+BASELINE = "none"  # the effect run with every switch of the study on
 EFFECTS_DIR = "results/accuracy/effects"
 EFFECTS_LOG_DIR = "logs/accuracy/effects"
 EFFECTS_BENCHMARK_DIR = "results/benchmarks/accuracy/effects"
@@ -61,9 +61,22 @@ MEASURES = {
 }
 WORK_PRECISION_MEASURES = ("plateau_mean", "plateau_max", "l1", "oscillation")
 # the cost and status variables of a case, described as in the study's summary
-COST_VARIABLES = {name: CASE_VARIABLES[name] for name in (
-    "wall_seconds", "cpu_seconds", "job_wall_seconds", "job_cpu_seconds", "job_max_rss_mb",
-    "peak_rss_mb", "particle_steps_per_second", "n_steps", "n_particles", "dt", "completed")}
+COST_VARIABLES = {
+    name: CASE_VARIABLES[name]
+    for name in (
+        "wall_seconds",
+        "cpu_seconds",
+        "job_wall_seconds",
+        "job_cpu_seconds",
+        "job_max_rss_mb",
+        "peak_rss_mb",
+        "particle_steps_per_second",
+        "n_steps",
+        "n_particles",
+        "dt",
+        "completed",
+    )
+}
 
 
 def fixed_axes() -> list[str]:
@@ -71,13 +84,14 @@ def fixed_axes() -> list[str]:
     return [a for a in AXES if a != "layout" and a not in CURVE_AXES]
 
 
-
 # --- the study --------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class EffectCase:
     """One run of the effect study: a variant of the effect layout, a resolution, and the
     effect switched off (`BASELINE`: none)."""
+
     variant: str
     n_per_length: int
     off: str
@@ -116,18 +130,22 @@ class AccuracyStudy(Study):
         if not config.get("accuracy"):
             raise StudyError("the config has no accuracy block")
         super().__init__({**config, "grids": config["accuracy"]["grids"]}, workdir)
-        self.block = self.config["accuracy"]      # with the schema's defaults
+        self.block = self.config["accuracy"]  # with the schema's defaults
         problems = []
         for layout in self.scenes:
             for axis in fixed_axes():
                 values = {getattr(c, axis) for c in self.select(layout=layout)}
                 if len(values) > 1:
-                    problems.append(f"accuracy.grids: layout {layout} has {len(values)} values of "
-                                    f"{axis}; give it one (define another layout for another)")
+                    problems.append(
+                        f"accuracy.grids: layout {layout} has {len(values)} values of "
+                        f"{axis}; give it one (define another layout for another)"
+                    )
         effects = self.block.get("effects")
         if effects and effects["layout"] not in self.scenes:
-            problems.append(f"accuracy.effects.layout: {effects['layout']!r} is not a layout of "
-                            f"the accuracy grids ({', '.join(self.scenes)})")
+            problems.append(
+                f"accuracy.effects.layout: {effects['layout']!r} is not a layout of "
+                f"the accuracy grids ({', '.join(self.scenes)})"
+            )
         if problems:
             raise StudyError("; ".join(problems))
 
@@ -158,18 +176,26 @@ class AccuracyStudy(Study):
         spec = self.block.get("effects")
         if not spec:
             return []
-        return [EffectCase(variant, int(n), off)
-                for variant in spec["variants"] for n in spec["n_per_length"]
-                for off in (BASELINE, *spec["switches"])]
+        return [
+            EffectCase(variant, int(n), off)
+            for variant in spec["variants"]
+            for n in spec["n_per_length"]
+            for off in (BASELINE, *spec["switches"])
+        ]
 
     def effect_base_case(self, n_per_length: int) -> Case:
         spec = self.block["effects"]
-        return Case(layout=spec["layout"], n_per_length=int(n_per_length),
-                    alpha_rho=float(spec["alpha_rho"]), **self.fixed_values(spec["layout"]))
+        return Case(
+            layout=spec["layout"],
+            n_per_length=int(n_per_length),
+            alpha_rho=float(spec["alpha_rho"]),
+            **self.fixed_values(spec["layout"]),
+        )
 
     def effect_from_wildcards(self, wildcards) -> EffectCase:
-        wanted = EffectCase(str(wildcards["variant"]), int(wildcards["n_per_length"]),
-                            str(wildcards["off"]))
+        wanted = EffectCase(
+            str(wildcards["variant"]), int(wildcards["n_per_length"]), str(wildcards["off"])
+        )
         if wanted not in self.effect_cases():
             raise StudyError(f"{wanted.stem}: not an effect run of the accuracy block")
         return wanted
@@ -195,20 +221,37 @@ class AccuracyStudy(Study):
 
     def write_effect_table(self, path: str | Path, log: str | Path | None = None) -> Path:
         """The effect runs as a tab-separated table (variant, n_per_length, off, paths)."""
-        rows = [{"variant": e.variant, "n_per_length": e.n_per_length, "off": e.off,
-                 "run": e.run_path, "benchmark": e.benchmark_path, "log": e.log_path,
-                 "overrides": json.dumps(self.effect_overrides(e))}
-                for e in self.effect_cases()]
-        return write_table(rows, path, log, "effect runs", columns=[
-            "variant", "n_per_length", "off", "run", "benchmark", "log", "overrides"])
+        rows = [
+            {
+                "variant": e.variant,
+                "n_per_length": e.n_per_length,
+                "off": e.off,
+                "run": e.run_path,
+                "benchmark": e.benchmark_path,
+                "log": e.log_path,
+                "overrides": json.dumps(self.effect_overrides(e)),
+            }
+            for e in self.effect_cases()
+        ]
+        return write_table(
+            rows,
+            path,
+            log,
+            "effect runs",
+            columns=["variant", "n_per_length", "off", "run", "benchmark", "log", "overrides"],
+        )
 
     def summary_arguments(self, margin_h: float) -> str:
         """The options of ``sphshock accuracy summarize`` from the block."""
         block = self.block
         words = ["--thresholds", *(repr(float(t)) for t in block["thresholds"])]
-        for key, flag in (("variable", "--variable"), ("target", "--target"),
-                          ("fit_min_n_per_length", "--fit-min-n"), ("cost", "--cost"),
-                          ("reference_cells", "--reference-cells")):
+        for key, flag in (
+            ("variable", "--variable"),
+            ("target", "--target"),
+            ("fit_min_n_per_length", "--fit-min-n"),
+            ("cost", "--cost"),
+            ("reference_cells", "--reference-cells"),
+        ):
             if block.get(key) is not None:
                 words += [flag, str(block[key])]
         return " ".join(words + ["--margin-h", repr(float(margin_h))])

@@ -23,7 +23,8 @@ How a case becomes a scene (the rule the workflow documents):
 - ``materials.beta.Ca = Ca_ratio * materials.alpha.Ca`` and
   ``materials.beta.rho0 = density_ratio * materials.alpha.rho0`` (alpha is
   rho0 = 1, Ca = 1 in every built-in scene, so the ratios are beta's values);
-- ``numerics.alpha_rho``, ``effects.mass_flux_form`` and ``n_per_length`` from the axes; ``numerics.dt = null`` and
+- ``numerics.alpha_rho``, ``effects.mass_flux_form`` and ``n_per_length`` from the axes;
+  ``numerics.dt = null`` and
   ``numerics.cfl`` from ``time_step.cfl``, so the time step follows the resolution
   (cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013);
 - ``t_end`` and ``output_times`` of the config, then the layout's and the config's
@@ -49,8 +50,16 @@ from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
 
+from sphshock.scene import (
+    MASS_FLUX_FORMS,
+    Scene,
+    SceneError,
+    builtin_names,
+    load_scene,
+    scene_from_dict,
+)
+
 from .config import StudyError, validated
-from sphshock.scene import MASS_FLUX_FORMS, Scene, SceneError, builtin_names, load_scene, scene_from_dict
 
 AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "mass_flux_form", "alpha_rho")
 FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
@@ -63,8 +72,17 @@ LOG_DIR = "logs/runs"
 BENCHMARK_DIR = "results/benchmarks/runs"
 
 # The package modules a run executes: a change in any of them makes the runs stale.
-RUN_MODULES = ("__init__.py", "__main__.py", "cli.py", "scene.py", "eos.py", "effects.py",
-               "kernels.py", "solver.py", "io.py")
+RUN_MODULES = (
+    "__init__.py",
+    "__main__.py",
+    "cli.py",
+    "scene.py",
+    "eos.py",
+    "effects.py",
+    "kernels.py",
+    "solver.py",
+    "io.py",
+)
 
 # Numbers as they may appear in a path: what Python's repr of a float or int gives.
 NUMBER_PATTERN = r"[0-9]+(\.[0-9]+)?(e[-+][0-9]+)?"
@@ -75,6 +93,7 @@ ASSUMED_PARTICLE_STEPS_PER_SECOND = 2.0e6
 
 
 # --- values and paths --------------------------------------------------------------------
+
 
 def format_value(value) -> str:
     """A grid value as it appears in a path: floats and ints as Python prints them."""
@@ -110,8 +129,11 @@ def yaml_value(value) -> str:
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(yaml_value(v) for v in value) + "]"
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{json.dumps(str(k))}: {yaml_value(v)}"
-                               for k, v in value.items()) + "}"
+        return (
+            "{"
+            + ", ".join(f"{json.dumps(str(k))}: {yaml_value(v)}" for k, v in value.items())
+            + "}"
+        )
     raise StudyError(f"{value!r}: cannot be written as a scene override")
 
 
@@ -132,12 +154,13 @@ def impedance_ratio(Ca_ratio: float, density_ratio: float) -> float:
 @dataclass(frozen=True)
 class Case:
     """One simulation: a point of the grid."""
+
     layout: str
     n_per_length: int
     Ca_ratio: float
     impedance_ratio: float
     alpha_rho: float
-    mass_flux_form: str = DEFAULT_FORM     # effects.mass_flux_form: the interface treatment
+    mass_flux_form: str = DEFAULT_FORM  # effects.mass_flux_form: the interface treatment
 
     @property
     def stem(self) -> str:
@@ -167,8 +190,9 @@ class Case:
 
 def override_arguments(overrides: dict) -> list[str]:
     """``--set KEY=VALUE`` arguments of `sphshock run` for scene overrides (not quoted)."""
-    return [arg for key, value in overrides.items()
-            for arg in ("--set", f"{key}={yaml_value(value)}")]
+    return [
+        arg for key, value in overrides.items() for arg in ("--set", f"{key}={yaml_value(value)}")
+    ]
 
 
 def digest(records) -> str:
@@ -177,12 +201,19 @@ def digest(records) -> str:
     return hashlib.sha256(json.dumps(records, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def write_table(records: list[dict], path: str | Path, log: str | Path | None = None,
-                what: str = "rows", columns: list[str] | None = None) -> Path:
+def write_table(
+    records: list[dict],
+    path: str | Path,
+    log: str | Path | None = None,
+    what: str = "rows",
+    columns: list[str] | None = None,
+) -> Path:
     """Records as a tab-separated table, written atomically; `log` gets a line saying how
     many `what` it holds."""
     import pandas as pd
+
     from sphshock.io import write_csv
+
     write_csv(pd.DataFrame(records, columns=columns), path, sep="\t")
     if log:
         Path(log).parent.mkdir(parents=True, exist_ok=True)
@@ -205,12 +236,16 @@ def parse_stem(path: str | Path) -> dict:
     missing = [axis for axis in AXES if axis not in values]
     if missing:
         raise StudyError(f"{path}: not a case path (missing {', '.join(missing)})")
-    return {"layout": values["layout"], "n_per_length": int(values["n_per_length"]),
-            **{axis: float(values[axis]) for axis in FLOAT_AXES},
-            "mass_flux_form": values["mass_flux_form"]}
+    return {
+        "layout": values["layout"],
+        "n_per_length": int(values["n_per_length"]),
+        **{axis: float(values[axis]) for axis in FLOAT_AXES},
+        "mass_flux_form": values["mass_flux_form"],
+    }
 
 
 # --- the study ------------------------------------------------------------------------------
+
 
 class Study:
     """A validated config: its layouts, its cases and how each case is run.
@@ -239,17 +274,22 @@ class Study:
             problems.append(f"grids: the name {name!r} is used twice; give each grid its own name")
         for k, grid in enumerate(self.config["grids"]):
             if "density_ratio" in grid and "impedance_ratio" in grid:
-                problems.append(f"grids[{k}] ({grid['name']}): give impedance_ratio or "
-                                "density_ratio, not both")
+                problems.append(
+                    f"grids[{k}] ({grid['name']}): give impedance_ratio or density_ratio, not both"
+                )
             for layout in grid["layout"]:
                 if layout not in self.layouts:
-                    problems.append(f"grids[{k}] ({grid['name']}).layout: unknown layout "
-                                    f"{layout!r}; define it under layouts (known: "
-                                    f"{', '.join(self.layouts)})")
+                    problems.append(
+                        f"grids[{k}] ({grid['name']}).layout: unknown layout "
+                        f"{layout!r}; define it under layouts (known: "
+                        f"{', '.join(self.layouts)})"
+                    )
         for name, layout in self.layouts.items():
             if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
-                problems.append(f"layouts.{name}: use letters, digits, '-' and '_' in a layout "
-                                "name (it becomes part of a path)")
+                problems.append(
+                    f"layouts.{name}: use letters, digits, '-' and '_' in a layout "
+                    "name (it becomes part of a path)"
+                )
             if "layers" in layout and "stack" in layout:
                 problems.append(f"layouts.{name}: give either layers or stack, not both")
         if problems:
@@ -259,17 +299,26 @@ class Study:
         cases, grids_of = [], {}
         for grid in self.config["grids"]:
             for layout, n, ca, form, alpha in itertools.product(
-                    grid["layout"], grid["n_per_length"], grid["Ca_ratio"],
-                    grid["mass_flux_form"], grid["alpha_rho"]):
+                grid["layout"],
+                grid["n_per_length"],
+                grid["Ca_ratio"],
+                grid["mass_flux_form"],
+                grid["alpha_rho"],
+            ):
                 ca = float(ca)
                 if "density_ratio" in grid:
                     zs = [impedance_ratio(ca, float(d)) for d in grid["density_ratio"]]
                 else:
                     zs = [float(z) for z in grid.get("impedance_ratio", [1.0])]
                 for z in zs:
-                    case = Case(layout=layout, n_per_length=int(n), Ca_ratio=ca,
-                                impedance_ratio=z, alpha_rho=float(alpha),
-                                mass_flux_form=str(form))
+                    case = Case(
+                        layout=layout,
+                        n_per_length=int(n),
+                        Ca_ratio=ca,
+                        impedance_ratio=z,
+                        alpha_rho=float(alpha),
+                        mass_flux_form=str(form),
+                    )
                     if case not in grids_of:
                         cases.append(case)
                         grids_of[case] = []
@@ -284,19 +333,27 @@ class Study:
         """
         text = {axis: str(wildcards[axis]) for axis in AXES}
         if text["layout"] not in self.layouts:
-            raise StudyError(f"layout~{text['layout']}: unknown layout; known: "
-                             f"{', '.join(self.layouts)}")
+            raise StudyError(
+                f"layout~{text['layout']}: unknown layout; known: {', '.join(self.layouts)}"
+            )
         if text["mass_flux_form"] not in MASS_FLUX_FORMS:
-            raise StudyError(f"mass_flux_form~{text['mass_flux_form']}: unknown form; known: "
-                             f"{', '.join(MASS_FLUX_FORMS)}")
-        case = Case(layout=text["layout"], n_per_length=int(text["n_per_length"]),
-                    mass_flux_form=text["mass_flux_form"],
-                    **{axis: float(text[axis]) for axis in FLOAT_AXES})
+            raise StudyError(
+                f"mass_flux_form~{text['mass_flux_form']}: unknown form; known: "
+                f"{', '.join(MASS_FLUX_FORMS)}"
+            )
+        case = Case(
+            layout=text["layout"],
+            n_per_length=int(text["n_per_length"]),
+            mass_flux_form=text["mass_flux_form"],
+            **{axis: float(text[axis]) for axis in FLOAT_AXES},
+        )
         for axis in AXES[1:]:
             canonical = format_value(getattr(case, axis))
             if canonical != text[axis]:
-                raise StudyError(f"{axis}~{text[axis]}: write the value as {canonical} "
-                                 "(as Python prints it) so that each case has one path")
+                raise StudyError(
+                    f"{axis}~{text[axis]}: write the value as {canonical} "
+                    "(as Python prints it) so that each case has one path"
+                )
         return case
 
     # --- scenes ------------------------------------------------------------------------
@@ -339,11 +396,16 @@ class Study:
         x0, x1 = (float(v) for v in stack["x"])
         count = int(stack["layers"])
         materials = list(stack["materials"])
-        kept = [layer.model_dump(mode="json") for layer in self._base_scenes[layout].layers
-                if layer.x[1] <= x0]
+        kept = [
+            layer.model_dump(mode="json")
+            for layer in self._base_scenes[layout].layers
+            if layer.x[1] <= x0
+        ]
         edges = [round(x0 + k * (x1 - x0) / count, 12) for k in range(count + 1)]
-        return kept + [{"material": materials[k % len(materials)], "x": [edges[k], edges[k + 1]]}
-                       for k in range(count)]
+        return kept + [
+            {"material": materials[k % len(materials)], "x": [edges[k], edges[k + 1]]}
+            for k in range(count)
+        ]
 
     def overrides(self, case: Case) -> dict:
         """The scene overrides of a case, as dotted keys in the order they are applied."""
@@ -401,11 +463,14 @@ class Study:
                 problems.append(f"layouts.{case.layout} at n_per_length {case.n_per_length}: {err}")
                 continue
             if not any(layer.material == INNER for layer in scene.layers):
-                problems.append(f"layouts.{case.layout}: no layer of material {INNER!r} (the inner "
-                                "material the Ca and density ratios act on)")
+                problems.append(
+                    f"layouts.{case.layout}: no layer of material {INNER!r} (the inner "
+                    "material the Ca and density ratios act on)"
+                )
             if not any(layer.material == OUTER for layer in scene.layers):
-                problems.append(f"layouts.{case.layout}: no layer of material {OUTER!r} (the outer "
-                                "material)")
+                problems.append(
+                    f"layouts.{case.layout}: no layer of material {OUTER!r} (the outer material)"
+                )
         if problems:
             raise StudyError("; ".join(problems))
 
@@ -432,12 +497,18 @@ class Study:
         for case in self.cases:
             if layout is not None and case.layout != layout:
                 continue
-            records.append({**case.params(), "density_ratio": case.density_ratio,
-                            "grids": ";".join(self.grids_of[case]),
-                            "scene": self.scene_source(case.layout),
-                            "run": case.run_path, "benchmark": case.benchmark_path,
-                            "log": case.log_path,
-                            "overrides": json.dumps(self.overrides(case))})
+            records.append(
+                {
+                    **case.params(),
+                    "density_ratio": case.density_ratio,
+                    "grids": ";".join(self.grids_of[case]),
+                    "scene": self.scene_source(case.layout),
+                    "run": case.run_path,
+                    "benchmark": case.benchmark_path,
+                    "log": case.log_path,
+                    "overrides": json.dumps(self.overrides(case)),
+                }
+            )
         return records
 
     def case_digest(self, layout: str | None = None) -> str:
@@ -445,8 +516,9 @@ class Study:
         when, and only when, its cases change)."""
         return digest(self.case_records(layout))
 
-    def write_case_table(self, path: str | Path, log: str | Path | None = None,
-                         layout: str | None = None) -> Path:
+    def write_case_table(
+        self, path: str | Path, log: str | Path | None = None, layout: str | None = None
+    ) -> Path:
         """The cases (of one layout, if given) as a tab-separated table, one row per case,
         written atomically; `log` gets a line saying how many."""
         return write_table(self.case_records(layout), path, log, "cases")
@@ -454,6 +526,7 @@ class Study:
     # --- selections used by the figures ----------------------------------------------------
     def select(self, **values) -> list[Case]:
         """The cases whose axes equal the given values (a list value means any of them)."""
+
         def matches(case):
             for axis, want in values.items():
                 options = want if isinstance(want, (list, tuple)) else [want]
@@ -461,6 +534,7 @@ class Study:
                 if not any(have == (float(o) if axis in FLOAT_AXES else o) for o in options):
                     return False
             return True
+
         return [case for case in self.cases if matches(case)]
 
 

@@ -48,13 +48,21 @@ STABILITY_DIR = "results/stability"
 # its own panels
 MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
 CATEGORIES = ("stable", "inaccurate", "unstable", "unmeasured")
-COLORS = {"stable": "#27ae60", "inaccurate": "#f39c12", "unstable": "#c0392b",
-          "unmeasured": "#95a5a6", "not run": "#ececec"}
-ORDERS = {"lighter": "beta lighter than alpha (density ratio 1:D)",
-          "heavier": "beta heavier than alpha (density ratio D:1)"}
+COLORS = {
+    "stable": "#27ae60",
+    "inaccurate": "#f39c12",
+    "unstable": "#c0392b",
+    "unmeasured": "#95a5a6",
+    "not run": "#ececec",
+}
+ORDERS = {
+    "lighter": "beta lighter than alpha (density ratio 1:D)",
+    "heavier": "beta heavier than alpha (density ratio D:1)",
+}
 
 
 # --- the study --------------------------------------------------------------------------
+
 
 def stability_config(config: dict) -> dict:
     """The workflow config with the stability block's grids in place of the study's."""
@@ -71,12 +79,18 @@ def stability_study(config: dict, workdir: str | Path = ".") -> Study:
 
 # --- classification -----------------------------------------------------------------------
 
-def classify(ds: xr.Dataset, measure: str = "p_mean_rel_error",
-             threshold: float = 0.1) -> pd.DataFrame:
+
+def classify(
+    ds: xr.Dataset, measure: str = "p_mean_rel_error", threshold: float = 0.1
+) -> pd.DataFrame:
     """One row per case of a summary: its axes, density ratio, status, error and category."""
     from sphshock.analysis.selection import worst_over_table
-    names = [n for n in ("completed", "failure_time", "failure_criterion", "t_reached",
-                         "errors_status") if n in ds]
+
+    names = [
+        n
+        for n in ("completed", "failure_time", "failure_criterion", "t_reached", "errors_status")
+        if n in ds
+    ]
     frame = ds[names].to_dataframe().reset_index()
     frame = frame[np.isfinite(frame["completed"].astype(float))].copy()
     frame = frame[[*AXES, *names]]
@@ -85,8 +99,9 @@ def classify(ds: xr.Dataset, measure: str = "p_mean_rel_error",
         frame = frame.merge(worst[[*AXES, "error"]], on=list(AXES), how="left")
     else:
         frame["error"] = np.nan
-    frame["density_ratio"] = [density_ratio(c, z) for c, z in
-                              zip(frame["Ca_ratio"], frame["impedance_ratio"])]
+    frame["density_ratio"] = [
+        density_ratio(c, z) for c, z in zip(frame["Ca_ratio"], frame["impedance_ratio"])
+    ]
     status = frame.get("errors_status", pd.Series("ok", index=frame.index)).astype(str)
 
     def category(row, ok):
@@ -103,6 +118,7 @@ def classify(ds: xr.Dataset, measure: str = "p_mean_rel_error",
 
 # --- the limiting density ratio -------------------------------------------------------------
 
+
 def _order(d: float) -> str | None:
     return None if math.isclose(d, 1.0) else ("lighter" if d < 1 else "heavier")
 
@@ -118,8 +134,13 @@ def limits(table: pd.DataFrame) -> pd.DataFrame:
     """
     rows = []
     # every case axis except the impedance ratio, which the density ratio replaces here
-    keys = ["layout", "n_per_length", *[a for a in AXES if a not in MAIN_AXES], "alpha_rho",
-            "Ca_ratio"]
+    keys = [
+        "layout",
+        "n_per_length",
+        *[a for a in AXES if a not in MAIN_AXES],
+        "alpha_rho",
+        "Ca_ratio",
+    ]
     for key, group in table.groupby(keys, sort=True):
         equal = group[np.isclose(group["density_ratio"], 1.0)]
         for order in ORDERS:
@@ -131,7 +152,7 @@ def limits(table: pd.DataFrame) -> pd.DataFrame:
             record = dict(zip(keys, key), order=order)
             equal_category = equal["category"].iloc[0] if not equal.empty else None
             for name, bad in (("stable", ("unstable",)), ("accurate", ("unstable", "inaccurate"))):
-                if equal_category in bad:         # not even equal densities
+                if equal_category in bad:  # not even equal densities
                     reach, first_bad = np.nan, 1.0
                 else:
                     reach, first_bad = 1.0, np.nan
@@ -167,8 +188,10 @@ def combined_limits(lim: pd.DataFrame, Ca_ratios=None) -> pd.DataFrame:
             weakest = group.loc[reach.idxmin()]
             record[f"{name}_up_to"] = weakest[f"{name}_up_to"]
             record[f"{fail}_at"] = weakest[f"{fail}_at"]
-            record[f"{name}_weakest"] = (f"{weakest['layout']}, n {int(weakest['n_per_length'])}, "
-                                         f"Ca ratio {weakest['Ca_ratio']:g}")
+            record[f"{name}_weakest"] = (
+                f"{weakest['layout']}, n {int(weakest['n_per_length'])}, "
+                f"Ca ratio {weakest['Ca_ratio']:g}"
+            )
         record["largest_in_grid"] = group["largest_in_grid"].min()
         rows.append(record)
     return pd.DataFrame(rows)
@@ -194,23 +217,29 @@ def answer_lines(lim: pd.DataFrame) -> list[str]:
             lines += answer_lines(part.drop(columns=extra))
         return lines
     lines = []
-    for label, cas in (("equal stiffness (Ca ratio 1)", [1.0]), ("every Ca ratio of the grid",
-                                                                  None)):
+    for label, cas in (
+        ("equal stiffness (Ca ratio 1)", [1.0]),
+        ("every Ca ratio of the grid", None),
+    ):
         sel = lim if cas is None else lim[lim["Ca_ratio"].isin(cas)]
         if sel.empty:
             continue
         layouts = ", ".join(sorted(sel["layout"].unique()))
         ns = ", ".join(str(int(n)) for n in sorted(sel["n_per_length"].unique()))
         cas_text = ", ".join(f"{c:g}" for c in sorted(sel["Ca_ratio"].unique()))
-        lines.append(f"Largest density ratio that stays stable, {label} (layouts {layouts}; "
-                     f"n_per_length {ns}; Ca ratios {cas_text}):")
+        lines.append(
+            f"Largest density ratio that stays stable, {label} (layouts {layouts}; "
+            f"n_per_length {ns}; Ca ratios {cas_text}):"
+        )
         comb = combined_limits(lim, cas)
         for alpha, group in comb.groupby("alpha_rho", sort=True):
             parts = []
             group = group.sort_values("order", key=lambda o: o.map(list(ORDERS).index))
             for _, row in group.iterrows():
-                parts.append(f"{'light layer' if row['order'] == 'lighter' else 'heavy layer'} "
-                             + _reach(row["order"], row["stable_up_to"], row["unstable_at"]))
+                parts.append(
+                    f"{'light layer' if row['order'] == 'lighter' else 'heavy layer'} "
+                    + _reach(row["order"], row["stable_up_to"], row["unstable_at"])
+                )
             lines.append(f"  alpha_rho = {alpha:g}: " + "; ".join(parts))
     return lines
 
@@ -220,21 +249,28 @@ def limits_text(table: pd.DataFrame, lim: pd.DataFrame) -> str:
     measure, threshold = table.attrs.get("measure", "?"), table.attrs.get("threshold", np.nan)
     counts = table["category"].value_counts()
     lines = answer_lines(lim)
-    lines += ["", f"{len(table)} cases: " + ", ".join(f"{counts.get(c, 0)} {c}"
-                                                      for c in CATEGORIES),
-              f"inaccurate: completed, but the worst {measure} over the output times and the "
-              f"headline plateaus is above {threshold:g}", "",
-              "Per layout, resolution, alpha_rho and Ca ratio (stable up to / accurate up to):"]
+    lines += [
+        "",
+        f"{len(table)} cases: " + ", ".join(f"{counts.get(c, 0)} {c}" for c in CATEGORIES),
+        f"inaccurate: completed, but the worst {measure} over the output times and the "
+        f"headline plateaus is above {threshold:g}",
+        "",
+        "Per layout, resolution, alpha_rho and Ca ratio (stable up to / accurate up to):",
+    ]
     for _, row in lim.iterrows():
         lines.append(
-            f"  {row['layout']:<9} n {int(row['n_per_length']):>4}  alpha_rho {row['alpha_rho']:<4g}"
-            f" Ca ratio {row['Ca_ratio']:<7g} {row['order']:<8} stable "
+            f"  {row['layout']:<9} n {int(row['n_per_length']):>4}  "
+            f"alpha_rho {row['alpha_rho']:<4g} Ca ratio {row['Ca_ratio']:<7g} "
+            f"{row['order']:<8} stable "
             f"{_reach(row['order'], row['stable_up_to'], row['unstable_at'])}"
-            f"; accurate {_reach(row['order'], row['accurate_up_to'], row['inaccurate_at'])}")
+            f"; accurate {_reach(row['order'], row['accurate_up_to'], row['inaccurate_at'])}"
+        )
     unstable = table[table["category"] == "unstable"]
     if not unstable.empty:
-        kinds = unstable["failure_criterion"].str.replace(r"[-+]?\d[\d.e+-]*", "X",
-                                                          regex=True)
-        lines += ["", "Criteria that stopped the unstable runs: " + ", ".join(
-            f"{n} x {c}" for c, n in kinds.value_counts().items())]
+        kinds = unstable["failure_criterion"].str.replace(r"[-+]?\d[\d.e+-]*", "X", regex=True)
+        lines += [
+            "",
+            "Criteria that stopped the unstable runs: "
+            + ", ".join(f"{n} x {c}" for c, n in kinds.value_counts().items()),
+        ]
     return "\n".join(lines) + "\n"

@@ -38,6 +38,7 @@ import xarray as xr
 
 from sphshock.analysis import plateau_errors
 from sphshock.io import read_netcdf, write_netcdf
+
 from .grid import AXES, FLOAT_AXES, STRING_AXES
 
 # Per-case variables: name -> (long_name, units).
@@ -54,42 +55,76 @@ CASE_VARIABLES = {
     "n_particles": ("number of particles", "1"),
     "n_steps": ("number of time steps taken", "1"),
     "dt": ("time step", "1"),
-    "max_momentum_change": ("largest relative momentum change |J(t) - J(0)|/|J(0)| of the run",
-                            "1"),
-    "max_energy_rise": ("largest relative rise max(E(t) - E(0))/|E(0)| of the mechanical energy "
-                        "(0 when it never rose: dissipation only takes energy away)", "1"),
-    "energy_change": ("relative change (E - E(0))/|E(0)| of the mechanical energy at the last "
-                      "sample (negative: dissipated)", "1"),
-    "job_wall_seconds": ("wall time of the whole job, start-up included (Snakemake benchmark)",
-                         "s"),
+    "max_momentum_change": (
+        "largest relative momentum change |J(t) - J(0)|/|J(0)| of the run",
+        "1",
+    ),
+    "max_energy_rise": (
+        "largest relative rise max(E(t) - E(0))/|E(0)| of the mechanical energy "
+        "(0 when it never rose: dissipation only takes energy away)",
+        "1",
+    ),
+    "energy_change": (
+        "relative change (E - E(0))/|E(0)| of the mechanical energy at the last "
+        "sample (negative: dissipated)",
+        "1",
+    ),
+    "job_wall_seconds": (
+        "wall time of the whole job, start-up included (Snakemake benchmark)",
+        "s",
+    ),
     "job_cpu_seconds": ("CPU time of the whole job (Snakemake benchmark)", "s"),
-    "job_max_rss_mb": ("peak resident memory of the job, sampled every 0.5 s (Snakemake "
-                       "benchmark; under-reports short jobs)", "MiB"),
+    "job_max_rss_mb": (
+        "peak resident memory of the job, sampled every 0.5 s (Snakemake "
+        "benchmark; under-reports short jobs)",
+        "MiB",
+    ),
     "errors_status": ("'ok', or why the error table of the run could not be computed", ""),
 }
 STRING_VARIABLES = ("failure_criterion", "errors_status")
-RUN_ATTRIBUTES = ("wall_seconds", "cpu_seconds", "compile_seconds", "peak_rss_mb",
-                  "particle_steps_per_second", "n_particles", "n_steps", "dt", "failure_time")
-BENCHMARK_COLUMNS = {"s": "job_wall_seconds", "cpu_time": "job_cpu_seconds",
-                     "max_rss": "job_max_rss_mb"}
+RUN_ATTRIBUTES = (
+    "wall_seconds",
+    "cpu_seconds",
+    "compile_seconds",
+    "peak_rss_mb",
+    "particle_steps_per_second",
+    "n_particles",
+    "n_steps",
+    "dt",
+    "failure_time",
+)
+BENCHMARK_COLUMNS = {
+    "s": "job_wall_seconds",
+    "cpu_time": "job_cpu_seconds",
+    "max_rss": "job_max_rss_mb",
+}
 
 COORDINATES = {
     "layout": ("layer layout (see the workflow config's layouts)", ""),
     "n_per_length": ("particles per unit length, eq. (18)", "1"),
     "Ca_ratio": ("Cauchy number of the inner material beta over the outer alpha", "1"),
-    "impedance_ratio": ("acoustic impedance rho0 c = rho0/sqrt(Ca) of the inner material beta "
-                        "over the outer alpha's", "1"),
-    "mass_flux_form": ("interface treatment effects.mass_flux_form: paper (eq. 23), volume "
-                       "(23 with rho relaxed to the particle spacing), delta (delta-SPH)", ""),
+    "impedance_ratio": (
+        "acoustic impedance rho0 c = rho0/sqrt(Ca) of the inner material beta "
+        "over the outer alpha's",
+        "1",
+    ),
+    "mass_flux_form": (
+        "interface treatment effects.mass_flux_form: paper (eq. 23), volume "
+        "(23 with rho relaxed to the particle spacing), delta (delta-SPH)",
+        "",
+    ),
     "alpha_rho": ("strength alpha_rho of the dissipative mass flux, eq. (23)", "1"),
-    "density_ratio": ("reference density rho0 of beta over alpha's: impedance_ratio "
-                      "sqrt(Ca_ratio)", "1"),
+    "density_ratio": (
+        "reference density rho0 of beta over alpha's: impedance_ratio sqrt(Ca_ratio)",
+        "1",
+    ),
     "time": ("output time", "1"),
     "plateau": ("plateau of the exact solution (see sphshock.errors)", ""),
 }
 
 
 # --- one case ---------------------------------------------------------------------------
+
 
 def run_record(ds: xr.Dataset) -> dict:
     """The per-case numbers of a run's dataset: attributes and diagnostics."""
@@ -102,20 +137,27 @@ def run_record(ds: xr.Dataset) -> dict:
         out["failure_time"] = np.nan
     out["t_reached"] = float(ds["time"].max()) if ds.sizes.get("time", 0) else np.nan
     history = ds.get("momentum_change_history")
-    values = [float(np.nanmax(v.values)) for v in (history, ds.get("momentum_change"))
-              if v is not None and v.size]
+    values = [
+        float(np.nanmax(v.values))
+        for v in (history, ds.get("momentum_change"))
+        if v is not None and v.size
+    ]
     out["max_momentum_change"] = max(values) if values else np.nan
     energy, energy_history = ds.get("energy"), ds.get("energy_history")
     out["max_energy_rise"] = out["energy_change"] = np.nan
     if energy is not None and energy.size:
         e0 = float(energy.values[0])
         scale = abs(e0) if e0 else 1.0
-        later = np.concatenate([energy.values[1:], energy_history.values
-                                if energy_history is not None else []])
+        later = np.concatenate(
+            [energy.values[1:], energy_history.values if energy_history is not None else []]
+        )
         if later.size:
             out["max_energy_rise"] = max(0.0, float(np.nanmax(later - e0)) / scale)
-            last = (energy_history.values[-1] if energy_history is not None and energy_history.size
-                    else energy.values[-1])
+            last = (
+                energy_history.values[-1]
+                if energy_history is not None and energy_history.size
+                else energy.values[-1]
+            )
             out["energy_change"] = float(last - e0) / scale
     return out
 
@@ -164,8 +206,9 @@ def table_frame(table: xr.Dataset) -> tuple[pd.DataFrame, list[str], list[str], 
             strings.append(c)
     frame = frame[keys + numeric + strings].copy()
     if frame.duplicated(keys).any():
-        raise ValueError(f"the error table has several rows per ({', '.join(keys)}); "
-                         "summary cannot key it")
+        raise ValueError(
+            f"the error table has several rows per ({', '.join(keys)}); summary cannot key it"
+        )
     return frame, keys, numeric, strings, attrs
 
 
@@ -181,14 +224,16 @@ def reference_cells_for(ds: xr.Dataset, cells: int) -> int:
     `sphshock.exact.default_reference_cells`, N is scaled to keep that cost, and capped
     at `cells` (at least MIN_REFERENCE_CELLS)."""
     from sphshock.analysis.plateau_errors import run_scene
+
     scene = run_scene(ds)
     c_max = max(1.0 / math.sqrt(m.Ca) for m in scene.materials.values())
     t_max = float(ds["time"].max()) if ds.sizes.get("time", 0) else scene.t_end
-    n = math.sqrt(cells ** 2 * REFERENCE_C_T / (c_max * max(t_max, 1e-12)))
+    n = math.sqrt(cells**2 * REFERENCE_C_T / (c_max * max(t_max, 1e-12)))
     return int(min(cells, max(MIN_REFERENCE_CELLS, n)))
 
 
 # --- the study --------------------------------------------------------------------------
+
 
 def read_case_table(path: str | Path, layout: str | None = None) -> pd.DataFrame:
     """The workflow's case table, optionally only the cases of one layout."""
@@ -212,14 +257,19 @@ def _typed_axes(frame: pd.DataFrame) -> pd.DataFrame:
     return frame
 
 
-def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
-                  reference_cells: int | None = None,
-                  log=None) -> tuple[xr.Dataset, pd.DataFrame]:
+def build_summary(
+    cases: pd.DataFrame,
+    margin_h: float = 4.0,
+    error_table=None,
+    reference_cells: int | None = None,
+    log=None,
+) -> tuple[xr.Dataset, pd.DataFrame]:
     """Gather the runs of a case table; return the summary Dataset and the tidy table.
 
     `error_table` is the function computing a run's error table (default:
     `analysis.plateau_errors.error_table`); it is called as ``error_table(ds, margin_h=...)``
-    (plus ``n_cells`` from `reference_cells_for` when `reference_cells` is given). A run whose table fails is
+    (plus ``n_cells`` from `reference_cells_for` when `reference_cells` is given). A run
+    whose table fails is
     kept, with the reason in `errors_status`. Cases are visited sorted by their axes, so
     that runs of the same physics (which share an exact solution, cached by
     `sphshock.exact`) follow each other.
@@ -239,7 +289,7 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
             if reference_cells:
                 options["n_cells"] = reference_cells_for(ds, int(reference_cells))
             frame, tkeys, tnum, tstr, tattrs = table_frame(compute(ds, **options))
-        except Exception as err:                       # one bad run must not stop the summary
+        except Exception as err:  # one bad run must not stop the summary
             record["errors_status"] = f"{type(err).__name__}: {err}".replace("\n", " ")
             log(f"summary: no error table for {row['run']}: {record['errors_status']}")
             log(traceback.format_exc())
@@ -247,8 +297,9 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
             if table_keys is None:
                 table_keys, numeric, strings = tkeys, list(tnum), list(tstr)
             elif tkeys != table_keys:
-                raise ValueError(f"{row['run']}: error table keyed by {tkeys}, others by "
-                                 f"{table_keys}")
+                raise ValueError(
+                    f"{row['run']}: error table keyed by {tkeys}, others by {table_keys}"
+                )
             numeric += [c for c in tnum if c not in numeric]
             strings += [c for c in tstr if c not in strings]
             for name, a in tattrs.items():
@@ -259,13 +310,15 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
 
     case_frame = _typed_axes(pd.DataFrame(case_rows))
     ds = _to_dataset(case_frame, list(AXES), STRING_VARIABLES)
-    tidy = case_frame.assign(density_ratio=case_frame["impedance_ratio"]
-                             * np.sqrt(case_frame["Ca_ratio"]))
+    tidy = case_frame.assign(
+        density_ratio=case_frame["impedance_ratio"] * np.sqrt(case_frame["Ca_ratio"])
+    )
     if parts:
         tables = _typed_axes(pd.concat(parts, ignore_index=True))
         # a table column named like a per-case variable is kept as table_<name>
-        renames = {c: f"table_{c}" for c in numeric + strings
-                   if c in CASE_VARIABLES or c in COORDINATES}
+        renames = {
+            c: f"table_{c}" for c in numeric + strings if c in CASE_VARIABLES or c in COORDINATES
+        }
         tables = tables.rename(columns=renames)
         table_attrs.update({new: table_attrs.get(old, {}) for old, new in renames.items()})
         numeric = [renames.get(c, c) for c in numeric]
@@ -281,7 +334,8 @@ def build_summary(cases: pd.DataFrame, margin_h: float = 4.0, error_table=None,
         if per_physics or strings:
             reach = case_frame[list(AXES) + ["t_reached"]]
             text = tables.merge(reach, on=list(AXES), how="left").sort_values(
-                "t_reached", ascending=False, kind="stable")[physics + per_physics + strings]
+                "t_reached", ascending=False, kind="stable"
+            )[physics + per_physics + strings]
             for c in strings:
                 text[c] = text[c].map(lambda v: v if isinstance(v, str) else "")
             first = {c: (lambda col: next((v for v in col if v), "")) for c in strings}
@@ -317,12 +371,16 @@ def _to_dataset(frame: pd.DataFrame, index: list[str], strings) -> xr.Dataset:
 
 def _clean_strings(ds: xr.Dataset, strings=None) -> xr.Dataset:
     """String variables as object arrays of str ('' where absent); string coords as str."""
-    names = strings if strings is not None else [n for n, v in ds.data_vars.items()
-                                                 if v.dtype.kind in "OUS"]
+    names = (
+        strings
+        if strings is not None
+        else [n for n, v in ds.data_vars.items() if v.dtype.kind in "OUS"]
+    )
     for name in names:
         if name in ds:
-            values = np.array([v if isinstance(v, str) else "" for v in ds[name].values.ravel()],
-                              dtype=object).reshape(ds[name].shape)
+            values = np.array(
+                [v if isinstance(v, str) else "" for v in ds[name].values.ravel()], dtype=object
+            ).reshape(ds[name].shape)
             ds[name] = (ds[name].dims, values, ds[name].attrs)
     for name in ds.coords:
         if ds[name].dtype.kind in "OUS":
@@ -341,26 +399,29 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
             ds[name].attrs.update(long_name=long_name, units=units)
     for name, attrs in table_attrs.items():
         if name in ds.variables and name not in COORDINATES and name not in CASE_VARIABLES:
-            ds[name].attrs.update({k: v for k, v in attrs.items()
-                                   if isinstance(v, (str, int, float, np.number))})
+            ds[name].attrs.update(
+                {k: v for k, v in attrs.items() if isinstance(v, (str, int, float, np.number))}
+            )
     if "plateau" in ds.coords and "plateau" in table_attrs:
-        ds["plateau"].attrs.update({k: v for k, v in table_attrs["plateau"].items()
-                                    if k in ("long_name", "units")})
+        ds["plateau"].attrs.update(
+            {k: v for k, v in table_attrs["plateau"].items() if k in ("long_name", "units")}
+        )
     for name, var in ds.variables.items():
         var.attrs.setdefault("long_name", name.replace("_", " "))
         var.attrs.setdefault("units", "1")
     completed = ds["completed"].values.astype(float)
     from sphshock.io import code_version
+
     ds.attrs = {
         "title": "sphshock parameter study: plateau errors, cost and stability per case",
         "Conventions": "CF-1.10",
         "source": f"sphshock {code_version()} (sphshock.summary)",
-        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}"
-                   " sphshock.summary",
+        "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
+        " sphshock.summary",
         "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form and "
-                           "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
-                           "time and plateau key the error table of sphshock.errors (plateau is "
-                           "the table's row key within a time; see kind and label)",
+        "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
+        "time and plateau key the error table of sphshock.errors (plateau is "
+        "the table's row key within a time; see kind and label)",
         "margin_h": float(margin_h),
         "reference_cells": int(reference_cells or 0),
         "n_cases": int(np.isfinite(completed).sum()),
@@ -388,8 +449,11 @@ def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
         for name, var in part.data_vars.items():
             missing = [d for d in sorted(dims[name] - set(var.dims)) if d in part.dims]
             if missing:
-                template = xr.DataArray(np.zeros([part.sizes[d] for d in missing]),
-                                        coords={d: part[d] for d in missing}, dims=missing)
+                template = xr.DataArray(
+                    np.zeros([part.sizes[d] for d in missing]),
+                    coords={d: part[d] for d in missing},
+                    dims=missing,
+                )
                 parts[k][name] = var.broadcast_like(template)
     ds = xr.merge(parts, join="outer", compat="no_conflicts", combine_attrs="drop")
     ds = _clean_strings(ds)
@@ -398,12 +462,13 @@ def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
 
 # --- writing ----------------------------------------------------------------------------
 
+
 def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
     """Write the summary as netCDF4 (temporary file, then rename)."""
     ds = ds.copy()
-    for var in ds.variables.values():        # encodings read from merged parts do not apply
+    for var in ds.variables.values():  # encodings read from merged parts do not apply
         var.encoding = {}
-    return write_netcdf(ds, path)        # atomic, with the usual file mode
+    return write_netcdf(ds, path)  # atomic, with the usual file mode
 
 
 def merge_summary_files(paths) -> tuple[xr.Dataset, pd.DataFrame]:
@@ -411,8 +476,10 @@ def merge_summary_files(paths) -> tuple[xr.Dataset, pd.DataFrame]:
     summary and one tidy table."""
     paths = [Path(p) for p in paths]
     ds = merge_summaries([read_netcdf(path) for path in paths])
-    tidy = pd.concat([pd.read_csv(p.with_suffix(".csv")) for p in paths
-                      if p.with_suffix(".csv").is_file()], ignore_index=True)
+    tidy = pd.concat(
+        [pd.read_csv(p.with_suffix(".csv")) for p in paths if p.with_suffix(".csv").is_file()],
+        ignore_index=True,
+    )
     return ds, tidy
 
 
@@ -426,8 +493,10 @@ def summary_differences(a: xr.Dataset, b: xr.Dataset) -> tuple[list[str], list[s
     (NaN where NaN). Returns (differences, the variables compared)."""
     problems = []
     if set(a.data_vars) != set(b.data_vars):
-        problems.append(f"variables: only in the first {sorted(set(a.data_vars) - set(b.data_vars))}"
-                        f", only in the second {sorted(set(b.data_vars) - set(a.data_vars))}")
+        problems.append(
+            f"variables: only in the first {sorted(set(a.data_vars) - set(b.data_vars))}"
+            f", only in the second {sorted(set(b.data_vars) - set(a.data_vars))}"
+        )
     if dict(a.sizes) != dict(b.sizes):
         problems.append(f"dimensions: {dict(a.sizes)} against {dict(b.sizes)}")
         return problems, []
@@ -442,8 +511,9 @@ def summary_differences(a: xr.Dataset, b: xr.Dataset) -> tuple[list[str], list[s
             same = (x == y) | (np.isnan(x) & np.isnan(y))
             if not same.all():
                 diff = np.nanmax(np.abs(x - y)[~same], initial=0.0)
-                problems.append(f"{name}: {int((~same).sum())} values differ "
-                                f"(largest |difference| {diff:.3g})")
+                problems.append(
+                    f"{name}: {int((~same).sum())} values differ (largest |difference| {diff:.3g})"
+                )
         elif not np.array_equal(x, y):
             problems.append(f"{name}: values differ")
         compared.append(name)

@@ -12,14 +12,14 @@ checks the issue's headline on the paper's benchmark (`headline`).
 
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from sphshock.io import read_netcdf
-from .grid import AXES, Case, Study, StudyError
 from sphshock.analysis.selection import MIN_PLATEAU_PARTICLES
+from sphshock.io import read_netcdf
+
+from .grid import AXES, Case, Study, StudyError
 
 TREATMENTS_DIR = "results/treatments"
 
@@ -54,6 +54,7 @@ def treatments_study(config: dict) -> Study:
 
 # --- per-case measures ----------------------------------------------------------------------
 
+
 def case_measures(ds: xr.Dataset) -> pd.DataFrame:
     """One row per case of a summary: its axes, cost, status and the MEASURES.
 
@@ -71,23 +72,47 @@ def case_measures(ds: xr.Dataset) -> pd.DataFrame:
             mask = mask & (ds["headline"] == 1) & (ds["table_n_particles"] >= MIN_PLATEAU_PARTICLES)
         values = abs(ds[variable]).where(mask)
         worst[name] = values.max(dim=["time", "plateau"], skipna=True)
-    frame = xr.Dataset(worst).merge(ds[["wall_seconds", "cpu_seconds", "completed", "t_reached",
-                                         "particle_steps_per_second", "n_particles"]],
-                                    compat="override").to_dataframe().reset_index()
+    frame = (
+        xr.Dataset(worst)
+        .merge(
+            ds[
+                [
+                    "wall_seconds",
+                    "cpu_seconds",
+                    "completed",
+                    "t_reached",
+                    "particle_steps_per_second",
+                    "n_particles",
+                ]
+            ],
+            compat="override",
+        )
+        .to_dataframe()
+        .reset_index()
+    )
     frame = frame[np.isfinite(frame["completed"].astype(float))]
-    keep = [*AXES, "completed", "t_reached", "wall_seconds", "cpu_seconds",
-            "particle_steps_per_second",
-            "n_particles", *worst]
+    keep = [
+        *AXES,
+        "completed",
+        "t_reached",
+        "wall_seconds",
+        "cpu_seconds",
+        "particle_steps_per_second",
+        "n_particles",
+        *worst,
+    ]
     return frame[[c for c in keep if c in frame.columns]].reset_index(drop=True)
 
 
 # --- the headline on the paper's benchmark -------------------------------------------
+
 
 def headline(run_path, margins=(4.0, 10.0)) -> list[dict]:
     """Signed mean errors of rho and p on the first plateau at t = 0.1 (both sides of the
     gamma|alpha contact) and on both sides of the alpha|beta interface at t = 0.2, for
     plateau margins of a few and of many smoothing lengths."""
     from sphshock.analysis.plateau_errors import error_table
+
     ds = read_netcdf(run_path)
     out = []
     for margin in margins:
@@ -95,51 +120,73 @@ def headline(run_path, margins=(4.0, 10.0)) -> list[dict]:
         plateaus = table[(table["kind"] == "plateau") & (table["headline"] == 1)]
         first = plateaus[np.isclose(plateaus["time"], 0.1) & (plateaus["x_right"] < 0.7)]
         later = plateaus[np.isclose(plateaus["time"], 0.2)]
-        interface = table[(table["kind"] == "interface") & np.isclose(table["time"], 0.2)
-                          & (table["material"] == "alpha|beta")]
+        interface = table[
+            (table["kind"] == "interface")
+            & np.isclose(table["time"], 0.2)
+            & (table["material"] == "alpha|beta")
+        ]
         rows = [("t=0.1 first plateau", first)]
         if len(interface):
             x_face = float(interface["x_left"].iloc[0])
-            rows += [("t=0.2 alpha side of alpha|beta", later[np.isclose(later["x_right"], x_face)]),
-                     ("t=0.2 beta side of alpha|beta", later[np.isclose(later["x_left"], x_face)])]
+            rows += [
+                ("t=0.2 alpha side of alpha|beta", later[np.isclose(later["x_right"], x_face)]),
+                ("t=0.2 beta side of alpha|beta", later[np.isclose(later["x_left"], x_face)]),
+            ]
         for label, part in rows:
             if part.empty:
                 continue
             weights = part["n_particles"].astype(float)
-            out.append({"where": label, "margin_h": margin,
-                        "exact_rho": float(part["exact_rho"].iloc[0]),
-                        "exact_p": float(part["exact_p"].iloc[0]),
-                        "rho_bias": float(np.average(part["rho_mean_bias"], weights=weights)),
-                        "p_bias": float(np.average(part["p_mean_bias"], weights=weights)),
-                        "n_particles": int(weights.sum())})
+            out.append(
+                {
+                    "where": label,
+                    "margin_h": margin,
+                    "exact_rho": float(part["exact_rho"].iloc[0]),
+                    "exact_p": float(part["exact_p"].iloc[0]),
+                    "rho_bias": float(np.average(part["rho_mean_bias"], weights=weights)),
+                    "p_bias": float(np.average(part["p_mean_bias"], weights=weights)),
+                    "n_particles": int(weights.sum()),
+                }
+            )
     return out
 
 
 def headline_text(results: dict, oscillation: dict, layout: str, n_per_length: int) -> str:
     """The headline table: per treatment, signed plateau errors and the oscillation."""
-    lines = [f"Interface treatments, layout {layout} at n_per_length {n_per_length}: signed mean "
-             "errors of the plateaus; oscillation: worst over the output times", ""]
+    lines = [
+        f"Interface treatments, layout {layout} at n_per_length {n_per_length}: signed mean "
+        "errors of the plateaus; oscillation: worst over the output times",
+        "",
+    ]
     header = f"{'treatment':<22}{'where':<34}{'margin':>7}{'rho':>9}{'p':>9}"
     lines.append(header + f"{'oscillation':>13}")
     for key, rows in results.items():
         for k, row in enumerate(rows):
             osc = f"{oscillation[key]:13.4f}" if k == 0 else ""
-            lines.append(f"{key:<22}{row['where']:<34}{row['margin_h']:>6g}h"
-                         f"{row['rho_bias']:>+9.3%}{row['p_bias']:>+9.3%}{osc}")
+            lines.append(
+                f"{key:<22}{row['where']:<34}{row['margin_h']:>6g}h"
+                f"{row['rho_bias']:>+9.3%}{row['p_bias']:>+9.3%}{osc}"
+            )
     return "\n".join(lines) + "\n"
 
 
 def headline_report(measures: pd.DataFrame, layout: str, n_per_length: int) -> str:
     """The headline text of the completed cases of one layout and resolution: per treatment
     and alpha_rho the plateau errors of `headline` and the interface oscillation."""
-    chosen = measures[(measures["layout"] == layout)
-                      & (measures["n_per_length"] == n_per_length)
-                      & (measures["completed"] == 1)]
+    chosen = measures[
+        (measures["layout"] == layout)
+        & (measures["n_per_length"] == n_per_length)
+        & (measures["completed"] == 1)
+    ]
     results, oscillation = {}, {}
     for _, row in chosen.sort_values(["mass_flux_form", "alpha_rho"]).iterrows():
-        case = Case(row["layout"], int(row["n_per_length"]), float(row["Ca_ratio"]),
-                    float(row["impedance_ratio"]), float(row["alpha_rho"]),
-                    mass_flux_form=row["mass_flux_form"])
+        case = Case(
+            row["layout"],
+            int(row["n_per_length"]),
+            float(row["Ca_ratio"]),
+            float(row["impedance_ratio"]),
+            float(row["alpha_rho"]),
+            mass_flux_form=row["mass_flux_form"],
+        )
         key = f"{row['mass_flux_form']} alpha_rho={row['alpha_rho']:g}"
         results[key] = headline(case.run_path)
         oscillation[key] = float(row["oscillation"])

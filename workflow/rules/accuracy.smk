@@ -37,10 +37,10 @@ if ACCURACY is not None:
         """The accuracy grid's cases, one row each (their runs are the simulate rule's)."""
         output:
             f"{ACCURACY_DIR}/cases.tsv",
-        params:
-            cases=ACCURACY.case_digest(),
         log:
             "logs/accuracy/case_table.log",
+        params:
+            cases=ACCURACY.case_digest(),
         run:
             ACCURACY.write_case_table(output[0], log=log[0])
 
@@ -48,10 +48,10 @@ if ACCURACY is not None:
         """The effect runs, one row each: variant, resolution, the effect switched off."""
         output:
             f"{ACCURACY_DIR}/effects.tsv",
-        params:
-            runs=ACCURACY.effects_digest(),
         log:
             "logs/accuracy/effect_table.log",
+        params:
+            runs=ACCURACY.effects_digest(),
         run:
             ACCURACY.write_effect_table(output[0], log=log[0])
 
@@ -62,13 +62,6 @@ if ACCURACY is not None:
             warm=rules.warm_numba_cache.output[0],
         output:
             effect_path_pattern(EFFECTS_DIR, ".nc"),
-        params:
-            code=code_digest("run") + code_digest("accuracy"),
-            scene_digest=ACCURACY.scene_digest(ACCURACY.block["effects"]["layout"]),
-            scene=lambda wildcards: shlex.quote(ACCURACY.effect_scene_source()),
-            sets=lambda wildcards: ACCURACY.effect_shell_arguments(
-                ACCURACY.effect_from_wildcards(wildcards)),
-            repeats=ACCURACY.effect_repeats(),
         log:
             effect_path_pattern(EFFECTS_LOG_DIR, ".log"),
         benchmark:
@@ -81,9 +74,19 @@ if ACCURACY is not None:
         threads: 2
         resources:
             mem_mb=lambda wildcards: STUDY.memory_mb(
-                ACCURACY.effect_base_case(int(wildcards.n_per_length))),
+                ACCURACY.effect_base_case(int(wildcards.n_per_length))
+            ),
             runtime=lambda wildcards: STUDY.runtime_minutes(
-                ACCURACY.effect_base_case(int(wildcards.n_per_length))),
+                ACCURACY.effect_base_case(int(wildcards.n_per_length))
+            ),
+        params:
+            code=code_digest("run") + code_digest("accuracy"),
+            scene_digest=ACCURACY.scene_digest(ACCURACY.block["effects"]["layout"]),
+            scene=lambda wildcards: shlex.quote(ACCURACY.effect_scene_source()),
+            sets=lambda wildcards: ACCURACY.effect_shell_arguments(
+                ACCURACY.effect_from_wildcards(wildcards)
+            ),
+            repeats=ACCURACY.effect_repeats(),
         shell:
             # timed `repeats` times; the run with the smallest solver CPU time is kept
             "rm -rf {output}.runs && mkdir -p {output}.runs && : > {log} && "
@@ -106,11 +109,11 @@ if ACCURACY is not None:
             nc=ACCURACY_NC,
             text=ACCURACY_TEXT,
             csv=f"{ACCURACY_DIR}/cases_errors.csv",
+        log:
+            "logs/accuracy/summary.log",
         params:
             code=code_digest("accuracy"),
             options=ACCURACY.summary_arguments(config["summary"]["margin_h"]),
-        log:
-            "logs/accuracy/summary.log",
         shell:
             "sphshock accuracy summarize {input.cases} --effects {input.effects} "
             "{params.options} --out {output.nc} --text {output.text} "
@@ -121,15 +124,15 @@ if ACCURACY is not None:
         input:
             summary=ACCURACY_NC,
         output:
-            work_precision=report(f"{ACCURACY_FIGURES}/work_precision.png",
-                                  category="Accuracy and cost"),
-            cost=report(f"{ACCURACY_FIGURES}/cost_vs_resolution.png",
-                        category="Accuracy and cost"),
+            work_precision=report(
+                f"{ACCURACY_FIGURES}/work_precision.png", category="Accuracy and cost"
+            ),
+            cost=report(f"{ACCURACY_FIGURES}/cost_vs_resolution.png", category="Accuracy and cost"),
             effects=report(f"{ACCURACY_FIGURES}/effects_cost.png", category="Accuracy and cost"),
-        params:
-            code=code_digest("accuracy"),
         log:
             "logs/accuracy/figures.log",
+        params:
+            code=code_digest("accuracy"),
         shell:
             "sphshock accuracy figures {input.summary} "
             "--work-precision {output.work_precision} --cost {output.cost} "

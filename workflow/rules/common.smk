@@ -43,9 +43,7 @@ except StudyError as err:
 
 # Jobs run `sphshock` of the environment Snakemake runs in, also when that environment is
 # not activated: its bin directory goes first on the jobs' PATH.
-os.environ["PATH"] = os.pathsep.join(
-    [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
-)
+os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), os.environ.get("PATH", "")])
 
 RUN = path_pattern(RUN_DIR, ".nc")
 RUN_LOG = path_pattern(LOG_DIR, ".log")

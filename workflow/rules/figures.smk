@@ -21,11 +21,11 @@ rule figure_errors_vs_alpha_rho:
             category="Plateau errors against alpha_rho",
             labels={"layout": "{layout}"},
         ),
+    log:
+        "logs/figures/errors_vs_alpha_rho/layout~{layout}.log",
     params:
         code=code_digest("figure"),
         n=figure_n_per_length(),
-    log:
-        "logs/figures/errors_vs_alpha_rho/layout~{layout}.log",
     shell:
         "sphshock figure errors-vs-alpha-rho {input.summary} --layout {wildcards.layout} "
         "--n-per-length {params.n} --out {output} > {log} 2>&1"
@@ -40,10 +40,10 @@ rule figure_errors_vs_resolution:
             caption="../report/errors_vs_resolution.rst",
             category="Resolution and cost",
         ),
-    params:
-        code=code_digest("figure"),
     log:
         "logs/figures/errors_vs_resolution.log",
+    params:
+        code=code_digest("figure"),
     shell:
         "sphshock figure errors-vs-resolution {input.summary} --out {output} > {log} 2>&1"
 
@@ -57,10 +57,10 @@ rule figure_cost_vs_resolution:
             caption="../report/cost_vs_resolution.rst",
             category="Resolution and cost",
         ),
-    params:
-        code=code_digest("figure"),
     log:
         "logs/figures/cost_vs_resolution.log",
+    params:
+        code=code_digest("figure"),
     shell:
         "sphshock figure cost-vs-resolution {input.summary} --out {output} > {log} 2>&1"
 
@@ -74,11 +74,11 @@ rule figure_stability_map:
             caption="../report/stability_map.rst",
             category="Stability and conservation",
         ),
+    log:
+        "logs/figures/stability_map.log",
     params:
         code=code_digest("figure"),
         n=figure_n_per_length(),
-    log:
-        "logs/figures/stability_map.log",
     shell:
         "sphshock figure stability-map {input.summary} --n-per-length {params.n} "
         "--out {output} > {log} 2>&1"
@@ -93,10 +93,10 @@ rule figure_momentum_drift:
             caption="../report/momentum_drift.rst",
             category="Stability and conservation",
         ),
-    params:
-        code=code_digest("figure"),
     log:
         "logs/figures/momentum_drift.log",
+    params:
+        code=code_digest("figure"),
     shell:
         "sphshock figure momentum-drift {input.runs} --out {output} > {log} 2>&1"
 
@@ -112,11 +112,11 @@ rule figure_paper_profiles:
             category="Profiles of the paper's benchmark",
             labels={"alpha_rho": "{alpha_rho}"},
         ),
+    log:
+        "logs/figures/profiles/alpha_rho~{alpha_rho}.log",
     params:
         code=code_digest("figure"),
         times=" ".join(repr(float(t)) for t in (config["paper_profiles"] or {}).get("times", [])),
-    log:
-        "logs/figures/profiles/alpha_rho~{alpha_rho}.log",
     shell:
         "sphshock figure paper-profiles {input.run} --times {params.times} "
         "--out {output} > {log} 2>&1"

@@ -6,8 +6,6 @@ rule warm_numba_cache:
     __pycache__)."""
     output:
         "results/numba_cache_warm.json",
-    params:
-        code=code_digest("warm-kernels"),
     log:
         "logs/warm_numba_cache.log",
     benchmark:
@@ -15,6 +13,8 @@ rule warm_numba_cache:
     resources:
         mem_mb=2000,
         runtime=15,
+    params:
+        code=code_digest("warm-kernels"),
     shell:
         "sphshock warm-kernels --out {output} > {log} 2>&1"
 
@@ -28,11 +28,6 @@ rule simulate:
         warm=rules.warm_numba_cache.output[0],
     output:
         RUN,
-    params:
-        code=code_digest("run"),
-        scene_digest=lambda wildcards: STUDY.scene_digest(wildcards.layout),
-        scene=lambda wildcards: shlex.quote(STUDY.scene_source(wildcards.layout)),
-        sets=lambda wildcards: STUDY.shell_arguments(case_of(wildcards)),
     log:
         RUN_LOG,
     benchmark:
@@ -41,6 +36,11 @@ rule simulate:
     resources:
         mem_mb=lambda wildcards: STUDY.memory_mb(case_of(wildcards)),
         runtime=lambda wildcards: STUDY.runtime_minutes(case_of(wildcards)),
+    params:
+        code=code_digest("run"),
+        scene_digest=lambda wildcards: STUDY.scene_digest(wildcards.layout),
+        scene=lambda wildcards: shlex.quote(STUDY.scene_source(wildcards.layout)),
+        sets=lambda wildcards: STUDY.shell_arguments(case_of(wildcards)),
     shell:
         "NUMBA_NUM_THREADS={threads} sphshock run {params.scene} --out {output} "
         "--accept-unstable {params.sets} > {log} 2>&1"

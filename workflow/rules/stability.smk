@@ -29,13 +29,13 @@ if STABILITY is not None:
             limits=f"{STABILITY_DIR}/limits.csv",
             text=f"{STABILITY_DIR}/limits.txt",
             figure=f"{STABILITY_DIR}/figures/stability_map.png",
+        log:
+            "logs/stability/map.log",
         params:
             code=code_digest("stability-map"),
             measure=config["stability"]["measure"],
             threshold=config["stability"]["threshold"],
             n=config["stability"].get("n_per_length") or STABILITY.cases[0].n_per_length,
-        log:
-            "logs/stability/map.log",
         shell:
             "sphshock stability-map {input.summary} --measure {params.measure} "
             "--threshold {params.threshold} --n-per-length {params.n} --cases {output.cases} "

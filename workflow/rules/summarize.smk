@@ -19,10 +19,10 @@ rule case_table:
     """The cases of the study, one row each: axes, scene overrides, paths (for reading)."""
     output:
         CASES_TABLE,
-    params:
-        cases=STUDY.case_digest(),
     log:
         "logs/case_table.log",
+    params:
+        cases=STUDY.case_digest(),
     run:
         STUDY.write_case_table(output[0], log=log[0])
 
@@ -31,10 +31,10 @@ rule warm_exact_cache:
     """Compile the Numba kernels of the exact solutions once, before the parallel summaries."""
     output:
         "results/numba_exact_warm.json",
-    params:
-        code=code_digest("warm-exact"),
     log:
         "logs/warm_exact_cache.log",
+    params:
+        code=code_digest("warm-exact"),
     shell:
         "sphshock warm-exact --out {output} > {log} 2>&1"
 
@@ -43,10 +43,10 @@ rule case_table_layout:
     """The cases of one layout: a change elsewhere in the grid leaves it (and its summary) be."""
     output:
         "{study_dir}/summary/cases/layout~{layout}.tsv",
-    params:
-        cases=lambda wildcards: summarized(wildcards).case_digest(wildcards.layout),
     log:
         "logs/case_table/{study_dir}/layout~{layout}.log",
+    params:
+        cases=lambda wildcards: summarized(wildcards).case_digest(wildcards.layout),
     run:
         summarized(wildcards).write_case_table(output[0], log=log[0], layout=wildcards.layout)
 
@@ -60,18 +60,17 @@ rule summarize_layout:
             case.run_path for case in summarized(wildcards).select(layout=wildcards.layout)
         ],
         benchmarks=lambda wildcards: [
-            case.benchmark_path
-            for case in summarized(wildcards).select(layout=wildcards.layout)
+            case.benchmark_path for case in summarized(wildcards).select(layout=wildcards.layout)
         ],
     output:
         nc="{study_dir}/summary/layout~{layout}.nc",
         csv="{study_dir}/summary/layout~{layout}.csv",
+    log:
+        "logs/summarize/{study_dir}/layout~{layout}.log",
     params:
         code=code_digest("summarize"),
         margin_h=config["summary"]["margin_h"],
         reference=lambda wildcards: summarized_reference_option(wildcards),
-    log:
-        "logs/summarize/{study_dir}/layout~{layout}.log",
     shell:
         "sphshock summarize {input.cases} --out {output.nc} --csv {output.csv} "
         "--margin-h {params.margin_h} {params.reference} > {log} 2>&1"
@@ -93,10 +92,9 @@ rule summarize:
     output:
         nc="{study_dir}/summary.nc",
         csv="{study_dir}/summary.csv",
-    params:
-        code=code_digest("summarize"),
     log:
         "logs/summarize/{study_dir}/merge.log",
+    params:
+        code=code_digest("summarize"),
     shell:
-        "sphshock summarize --merge {input.nc} --out {output.nc} --csv {output.csv} "
-        "> {log} 2>&1"
+        "sphshock summarize --merge {input.nc} --out {output.nc} --csv {output.csv} " "> {log} 2>&1"

@@ -27,16 +27,14 @@ if TREATMENTS is not None:
         output:
             table=f"{TREATMENTS_DIR}/measures.csv",
             headline=f"{TREATMENTS_DIR}/headline.txt",
-            figure=report(
-                f"{TREATMENTS_DIR}/work_precision.png", category="Interface treatments"
-            ),
+            figure=report(f"{TREATMENTS_DIR}/work_precision.png", category="Interface treatments"),
+        log:
+            "logs/treatments/compare.log",
         params:
             code=code_digest("treatments"),
             layout=config["treatments"]["headline_layout"],
             n=config["treatments"]["headline_n_per_length"],
             layouts=" ".join(study_layouts(TREATMENTS)),
-        log:
-            "logs/treatments/compare.log",
         shell:
             "sphshock treatments {input.summary} --figure {output.figure} "
             "--table {output.table} --headline {output.headline} "
