@@ -131,7 +131,7 @@ stability:
   threshold: 0.1
   n_per_length: 100           # resolution of the map's main rows
 
-# Interface treatments side by side (issue 8; sphshock/treatments.py):
+# Interface treatments side by side (sphshock/studies/treatments.py):
 # `snakemake -j2 treatments`, not part of the default target. Each treatment is a form of the
 # dissipative density term (effects.mass_flux_form): paper = eq. (23); volume = (23) with the
 # density relaxed to the particle spacing away from interfaces; delta = delta-SPH density

@@ -1,4 +1,4 @@
-"""Equation of state of the paper, per material (SPEC.md, "Reading the paper", 1).
+"""Equation of state of the paper, per material.
 
 Each material k has a reference density rho0_k and a Cauchy number Ca_k. The
 non-dimensional EoS (3)/(5) with one common pressure scale is

@@ -1,6 +1,6 @@
 """Scenes: parse, validate, override and list them.
 
-A scene is a YAML document (see SPEC.md, "A scene file") naming its materials,
+A scene is a YAML document naming its materials,
 its layers, the resolution, the times and the numerical settings. Built-in
 scenes are YAML files in ``sphshock/scenes/``; any other scene is a path.
 
@@ -26,7 +26,7 @@ SCENE_DIR = resources.files("sphshock") / "scenes"
 # The on/off/auto words. PyYAML reads a bare `on`/`off` as a boolean (YAML 1.1),
 # so booleans are accepted and turned back into words.
 Switch = Literal["on", "off", "auto"]
-# The forms of the mass-flux effect (effects.mass_flux_form; sphshock.effects says what each is)
+# The forms of the mass-flux effect (effects.mass_flux_form; sphshock.sph.effects says what each is)
 MASS_FLUX_FORMS = ("paper", "volume", "delta")
 
 # Relative tolerance when a layer edge is compared with the particle lattice.
@@ -63,7 +63,7 @@ class Numerics(_Strict):
     momentum_tolerance: float = Field(1e-10, gt=0, description="largest relative momentum drift")
     energy_tolerance: float = Field(1e-3, ge=0, description="largest relative energy rise")
     # Omega of eq. (12) summed over masses / rho_i (the paper) or over volumes m_j/rho_j:
-    # equal in a uniform material; `volume` keeps large density jumps stable (README).
+    # equal in a uniform material; `volume` keeps large density jumps stable (docs/stability.md).
     omega: Literal["mass", "volume"] = "mass"
 
     @model_validator(mode="after")
@@ -164,7 +164,7 @@ class Scene(_Strict):
         return list(self.materials)
 
     def layer_index_ranges(self) -> list[tuple[int, int]]:
-        """Particle index range [i0, i1) of each layer: round(x*n) (SPEC.md, 7)."""
+        """Particle index range [i0, i1) of each layer: round(x*n)."""
         n = self.n_per_length
         return [(round(layer.x[0] * n), round(layer.x[1] * n)) for layer in self.layers]
 

@@ -1,5 +1,6 @@
-"""The accuracy-cost study (sphshock.accuracy): fits, Pareto front, cheapest settings, effect
-runs from tiny real runs, the study's expansion from the shipped config, and its DAG."""
+"""The accuracy-cost study (sphshock.studies.accuracy, accuracy_summary): fits, Pareto
+front, cheapest settings, effect runs from tiny real runs, the study's expansion from the
+shipped config, and its DAG."""
 
 import copy
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""Hard cases stay numerically stable, or stop clearly (issue 6, SPEC.md "Hard cases").
+"""Hard cases stay numerically stable, or stop clearly.
 
 One test per hard case of the built-in scenes ``hard-*`` at a fast resolution (mostly
 n_per_length = 100). Each asserts the stability criteria on every output and diagnostics
@@ -7,9 +7,10 @@ mechanical energy never above its start, the mass unchanged) and, where the exac
 (`sphshock.exact`) reaches, the plateau errors within bounds stated beside the values
 measured at that resolution. Where the scheme is beyond its limit, the test asserts the
 limit as it is: the run stops with the criterion, time, step and particle, at the place the
-diagnosis names (see README, "Stability map"), and keeps its outputs up to then.
+diagnosis names (see docs/stability.md), and keeps its outputs up to then.
 
-Errors come from `sphshock.errors.error_table`; where the chained exact solution stops, the
+Errors come from `sphshock.analysis.plateau_errors.error_table`; where the chained exact
+solution stops, the
 Godunov reference runs with 2000 cells (its self-convergence is well below these errors).
 """
 
@@ -130,7 +131,7 @@ def test_density_ratio_10_is_stable_with_the_paper_alpha_rho(scene, rho0, bound)
 def test_density_ratio_100_and_1000_stop_at_the_interface(scene, rho0):
     """Beyond the limit of alpha_rho = 0.4: the run stops at the density jump. Particle order
     is lost (or, at 1000:1, the energy rises) next to an alpha|beta interface, where Omega of
-    eq. (12) on the light side grows like the density ratio (README, Stability map)."""
+    eq. (12) on the light side grows like the density ratio (docs/stability.md)."""
     result = cached_run(scene, N, f"materials.beta.rho0={rho0}")
     failure = assert_stops_clearly(
         result, ("particle order", "density rho", "mechanical energy rose")
@@ -463,7 +464,7 @@ def test_stability_map_reads_the_limit_off_real_runs(tmp_path, monkeypatch):
 def test_omega_from_volumes_carries_density_ratio_100(scene, rho0, p_bound, rho_bound):
     """numerics.omega = volume (Omega of eq. 12 summed over volumes, not masses over rho_i):
     the 1:100 and 100:1 layers that stop with the paper's Omega run to the end, inside
-    stated plateau bounds; 1:1000 still stops (README, Stability map)."""
+    stated plateau bounds; 1:1000 still stops (docs/stability.md)."""
     paper = cached_run(scene, "n_per_length=200", f"materials.beta.rho0={rho0}")
     assert not paper.completed
     result = cached_run(

@@ -22,7 +22,7 @@ def test_zisis2013_is_the_sandwich_of_the_spec():
         ("alpha", (0.9, 1.1), 0.0),
     ]
     assert scene.materials["beta"].rho0 == 0.5 and scene.materials["beta"].Ca == 0.25
-    # dt = 1e-4 is omega = 0.1 of the limit (20) at n_l = 400 (SPEC.md, 6)
+    # dt = 1e-4 is omega = 0.1 of the limit (20) at n_l = 400
     assert scene.time_step() == pytest.approx(0.1 * scene.cfl_limit())
 
 

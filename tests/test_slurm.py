@@ -11,7 +11,7 @@ the workflow through `snakemake --workflow-profile profiles/slurm` (executor slu
   partition; the aggregation rules ran locally (no SLURM job);
 - the summary equals the one of the same sweep run locally (`snakemake -j2`), every
   variable but the costs (wall, CPU and compile times, memory);
-- the README's grouping recipe (--groups simulate=sims --group-components sims=N --cores 1),
+- the grouping recipe of docs/slurm.md (--groups simulate=sims --group-components sims=N --cores 1),
   run at the same time in another copy on one layout's cases, puts two cases into one SLURM
   job of one CPU asking for the sum of their wall times, with the same results;
 - scripts/slurm/stop_cluster.sh stops the cluster afterwards, however the test ended.
@@ -95,7 +95,7 @@ SLURM_OPTIONS = [
     "2",
     "--slurm-keep-successful-logs",
 ]
-# The README's recipe for many short cases (here 2 per job), on the sandwich layout's cases.
+# The recipe of docs/slurm.md for many short cases (here 2 per job), on the sandwich layout's cases.
 GROUPING = ["--groups", "simulate=sims", "--group-components", "sims=2", "--cores", "1"]
 GROUPED_TARGET = "results/summary/layout~sandwich.nc"
 RUN_TIMEOUT = 420
@@ -288,7 +288,7 @@ def cluster():
 @pytest.fixture(scope="module")
 def sweeps(cluster, tmp_path_factory):
     """Three runs at once, each in its own copy of the workflow: the sweep through SLURM, the
-    sandwich layout's cases through SLURM grouped by the README's recipe, and the sweep
+    sandwich layout's cases through SLURM grouped by the recipe of docs/slurm.md, and the sweep
     locally (-j2), which fills the time the SLURM runs wait for the queue. Whichever
     compiles the Numba kernels first, the others load them (a file lock)."""
     works = {
@@ -367,8 +367,8 @@ def test_summary_equals_the_local_sweep(sweeps):
 
 
 def test_grouping_puts_several_cases_into_one_job(cluster, sweeps):
-    """The README's recipe for many short cases: the sandwich layout's two cases in one SLURM
-    job of 1 CPU, asking for the sum of their wall times; the same results as locally."""
+    """The recipe of docs/slurm.md for many short cases: the sandwich layout's two cases in
+    one SLURM job of 1 CPU, asking for the sum of their wall times; the same results as locally."""
     work, jobs = sweeps["works"]["grouped"], sweeps["jobs"]["grouped"]
     runs = case_runs(work)
     assert len(runs) == 2 and all(key.startswith("sandwich_") for key in runs), sorted(runs)

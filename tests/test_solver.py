@@ -167,7 +167,7 @@ def first_plateau_means(result, t=0.1, margin_h=4.0):
 
     gamma and alpha are one material, so the gamma|alpha contact bounds nothing
     in the exact solution: the plateau runs from the reflected to the transmitted
-    shock, less margin_h smoothing lengths at each end (SPEC.md, "Plateau error").
+    shock, less margin_h smoothing lengths at each end.
     """
     from sphshock.exact.solution import exact_solution
 
@@ -193,7 +193,7 @@ def test_paper_first_plateau_at_t_0_1(paper_runs):
     """The paper's rho* = 1.640, p* = 0.640 (its Fig. 3).
 
     Measured (n_l = 400): alpha_rho = 0: rho -0.24%, p -0.61%; alpha_rho = 0.4: rho -0.82%,
-    p -2.09% (the mass-flux bias of SPEC.md). With p = rho - 1 a density error becomes
+    p -2.09% (the mass-flux bias). With p = rho - 1 a density error becomes
     rho/(rho - 1) = 2.56 times larger in p, so the rho bound of 0.3% allows p 0.77%; the p
     bound below is the measured value with slack, not the 0.6% first asked for. Most of
     the alpha_rho = 0 error is eq. (12)'s Omega, which does not match (13): see

@@ -1,4 +1,5 @@
-"""Grid expansion (sphshock.study) and aggregation (sphshock.summary) without Snakemake."""
+"""Grid expansion (sphshock.studies.grid) and aggregation (sphshock.studies.summary),
+without Snakemake."""
 
 import copy
 import itertools
@@ -21,7 +22,7 @@ CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 
 
 def expected_cases(config) -> set:
-    """The union of the grids, computed here independently of sphshock.study."""
+    """The union of the grids, computed here independently of sphshock.studies.grid."""
     out = set()
     for grid in config["grids"]:
         for layout, n, ca, a in itertools.product(
@@ -234,7 +235,7 @@ def fake_run(path: Path, completed: bool, times=(0.0, 0.1, 0.2)) -> Path:
 
 
 def fake_error_table(ds, margin_h=4.0):
-    """A tidy table like sphshock.errors': rows keyed by (time, plateau), string columns."""
+    """A tidy table like analysis.plateau_errors': rows keyed by (time, plateau), strings."""
     rows = []
     for t in ds["time"].values:
         for k, kind in enumerate(["plateau", "plateau", "interface"]):
@@ -351,13 +352,13 @@ def test_summaries_of_parts_merge_to_the_whole(fake_cases):
 
 
 def test_summary_without_error_module_keeps_cost_and_stability(fake_cases):
-    # a run whose table cannot be computed (here: as if sphshock.errors were missing)
+    # a run whose table cannot be computed (here: an error table that raises)
     def missing(ds, **kw):
-        raise ImportError("sphshock.errors missing")
+        raise ImportError("no error table")
 
     ds, tidy = sm.build_summary(fake_cases, error_table=missing, log=lambda s: None)
     assert "time" not in ds.dims and ds.attrs["n_cases"] == 4
-    assert set(np.unique(ds["errors_status"].values)) >= {"ImportError: sphshock.errors missing"}
+    assert set(np.unique(ds["errors_status"].values)) >= {"ImportError: no error table"}
 
 
 def test_table_frame_accepts_a_table_with_time_and_plateau_dimensions():

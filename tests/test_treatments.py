@@ -1,4 +1,4 @@
-"""The three forms of the dissipative density term (effects.mass_flux_form), issue 8.
+"""The three forms of the dissipative density term (effects.mass_flux_form).
 
 paper   the paper's eq. (23)
 volume  (23) plus a relaxation of rho to the density the particle spacing implies
@@ -84,8 +84,8 @@ def test_no_diffusion_across_a_contact_in_pressure_equilibrium(form):
     assert np.abs(drho_jump).max() > 1e-3
 
 
-# First-plateau bounds at n_l = 400, t = 0.1, margin 4 h (as measured; see README, "Interface
-# treatments"): rho, p. The volume form's remaining error at 4 h is the viscous shock tails
+# First-plateau bounds at n_l = 400, t = 0.1, margin 4 h (as measured; see
+# docs/treatments.md): rho, p. The volume form's remaining error at 4 h is the viscous shock tails
 # inside the margin; 10 h from the shocks it is below 0.05 % in rho.
 PLATEAU_BOUNDS = {
     ("paper", 0.4): (0.0090, 0.023),

@@ -11,7 +11,7 @@
 # wants one, slurm_account (`sacctmgr show associations user=$USER`). Many short cases: group
 # them, e.g. 20 per SLURM job, with
 #   --groups simulate=sims --group-components sims=20
-# (README, "SLURM"). Without SLURM accounting (no slurmdbd; `sacct` fails) add
+# (docs/slurm.md). Without SLURM accounting (no slurmdbd; `sacct` fails) add
 #   --slurm-status-command squeue
 # (finished jobs must then stay in squeue long enough: MinJobAge of a few minutes or more).
 executor: slurm
@@ -33,7 +33,7 @@ set-resources:
   warm_numba_cache:
     runtime: 15
     mem_mb: 2000
-  # simulate: runtime and mem_mb come from the rule (sphshock.study.Study.runtime_minutes,
+  # simulate: runtime and mem_mb come from the rule (sphshock.studies.grid.Study.runtime_minutes,
   # memory_mb); a setting here replaces them for every case, e.g.
   #   simulate:
   #     runtime: 120

@@ -1,4 +1,4 @@
-"""Errors of a run against the exact solution (SPEC.md, "Plateau error").
+"""Errors of a run against the exact solution.
 
 `error_table(ds)` returns one tidy table (dimension ``row``; ``time`` and ``plateau``
 together are a unique key, ``kind`` says what a row measures) with four kinds of rows for
@@ -83,7 +83,7 @@ COLUMNS = {
     "x_right": ("exact right end of the plateau; exact position of an interface or shock", "f"),
     "left_wave": ("what bounds the plateau on the left", "s"),
     "right_wave": ("what bounds the plateau on the right", "s"),
-    "headline": ("1: a disturbed plateau beside a material interface (SPEC.md headline)", "i"),
+    "headline": ("1: a disturbed plateau beside a material interface (a headline plateau)", "i"),
     "n_particles": ("number of particles measured", "i"),
     "exact_rho": (
         "exact density (shock rows: the mid value whose crossing locates the SPH shock)",

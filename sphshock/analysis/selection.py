@@ -14,7 +14,7 @@ def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
     """The summary at one interface treatment (mass_flux_form), that axis dropped.
 
     The figures of the sweep compare alpha_rho, ratios and layouts for one treatment;
-    the treatments are compared side by side by `sphshock.treatments`."""
+    the treatments are compared side by side by `sphshock.studies.treatments`."""
     if "mass_flux_form" not in ds.dims:
         return ds
     forms = [str(f) for f in ds["mass_flux_form"].values]
@@ -35,9 +35,9 @@ def error_variables(ds: xr.Dataset) -> list[str]:
     ]
 
 
-# The measures drawn by default (names of sphshock.errors' table), and the one that picks
-# the best alpha_rho: the L1 error of the whole density profile weighs the plateau bias of
-# the mass flux against the oscillations it removes.
+# The measures drawn by default (names of the error table of analysis.plateau_errors), and
+# the one that picks the best alpha_rho: the L1 error of the whole density profile weighs
+# the plateau bias of the mass flux against the oscillations it removes.
 DEFAULT_MEASURES = (
     "rho_mean_rel_error",
     "p_mean_rel_error",

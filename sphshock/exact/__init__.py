@@ -1,6 +1,6 @@
 """Exact solutions: the two-material Riemann problem, chained plateaus, a Godunov reference.
 
-Physics (SPEC.md, "Exact solutions"). Each material k has the EoS
+Physics. Each material k has the EoS
 ``p = (rho - rho0_k)/Ca_k`` with the constant sound speed ``c_k = Ca_k**-1/2``.
 
 * **Shocks** follow from the Rankine-Hugoniot conditions ``[rho (u - S)] = 0`` and

@@ -12,10 +12,10 @@
 The inner material of a case is named by its Ca ratio and impedance ratio Z (rho0 c of
 beta over alpha's), with the density ratio Z sqrt(Ca ratio) that follows.
 - `momentum_drift`: the relative momentum change Delta M(t) of runs over time.
-- `paper_profiles`: the profiles of the paper's Figs. 2-6 via `sphshock.figures`.
+- `paper_profiles`: the profiles of the paper's Figs. 2-6 via `sphshock.figures.profiles`.
 
 Everything is non-dimensional except times of computation (seconds). Run as
-``python -m sphshock.summary_figures KIND ...`` (see ``--help``).
+``sphshock figure NAME ...`` (see ``--help``).
 """
 
 from __future__ import annotations
@@ -90,7 +90,7 @@ def errors_vs_alpha_rho(
     plt = pyplot()
     measures = measures or default_measures(ds)
     if not measures:
-        raise ValueError("the summary has no error variables (was sphshock.errors available?)")
+        raise ValueError("the summary has no error variables ")
     selection = {"layout": layout, "n_per_length": n_per_length}
     combos = _combinations(ds, selection)
     if not combos:

@@ -1,6 +1,6 @@
 name: hard-ca-ratio
 description: "Hard case: the paper's sandwich with a soft inner layer beta (Ca 100:1 of alpha, same rho0); set materials.beta.Ca from 1e-4 (stiff) to 100"
-# Stability suite (issue 6, SPEC.md "Hard cases"). Only the stiffness differs: beta's Cauchy
+# Stability suite (tests/test_hard_cases.py). Only the stiffness differs: beta's Cauchy
 # number is the override materials.beta.Ca (1.0e-4: c = 100, a stiff layer that costs 100x
 # smaller time steps; 100: c = 0.1, a soft layer the transmitted shock compresses several
 # times). The impedance ratio is 1/sqrt(Ca ratio).

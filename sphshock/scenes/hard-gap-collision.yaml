@@ -1,6 +1,6 @@
 name: hard-gap-collision
 description: "Hard case: the gap layout (Table I read literally) run until after the two free surfaces meet"
-# Stability suite (issue 6, SPEC.md "Hard cases"). gamma | alpha [0.5, 0.7) | vacuum |
+# Stability suite (tests/test_hard_cases.py). gamma | alpha [0.5, 0.7) | vacuum |
 # beta [0.9, 1.1). The shock reaches alpha's free surface at t = 0.156; the surface flies
 # off at u = 1 and meets beta's at rest at t = 0.356 (sphshock exact hard-gap-collision
 # --time 0.3); the outputs straddle the collision.

@@ -1,6 +1,6 @@
 name: hard-heavy-in-light
 description: "Hard case: a heavy layer beta (rho0 100:1 of alpha, same Ca) in the paper's sandwich; set materials.beta.rho0 for 10:1 or 1000:1"
-# Stability suite (issue 6, SPEC.md "Hard cases"). Only the density differs between the
+# Stability suite (tests/test_hard_cases.py). Only the density differs between the
 # layers: beta has alpha's stiffness (Ca = 1), so the impedance ratio equals the density
 # ratio and the alpha|beta interface nearly acts as a rigid wall (the reflected shock almost
 # doubles the pressure). The density ratio is the override materials.beta.rho0 (10, 100,

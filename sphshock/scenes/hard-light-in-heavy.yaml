@@ -1,6 +1,6 @@
 name: hard-light-in-heavy
 description: "Hard case: a light layer beta (rho0 1:100 of alpha, same Ca) in the paper's sandwich; set materials.beta.rho0 for 1:10 or 1:1000"
-# Stability suite (issue 6, SPEC.md "Hard cases"). Only the density differs between the
+# Stability suite (tests/test_hard_cases.py). Only the density differs between the
 # layers: beta has alpha's stiffness (Ca = 1, c = 1), so the impedance ratio equals the
 # density ratio and the alpha|beta interface nearly acts as a free surface. The density ratio
 # is the override materials.beta.rho0 (0.1, 0.01, 0.001); hard-heavy-in-light is the other order.

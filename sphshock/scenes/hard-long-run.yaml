@@ -1,6 +1,6 @@
 name: hard-long-run
 description: "Hard case: the paper's sandwich run to t = 2: the waves reflect from the free ends again and again"
-# Stability suite (issue 6, SPEC.md "Hard cases"). The paper stops at t = 0.35, when the
+# Stability suite (tests/test_hard_cases.py). The paper stops at t = 0.35, when the
 # first shocks reach the free ends; here they reflect as rarefactions (tension), cross the
 # interfaces and each other many times.
 materials:

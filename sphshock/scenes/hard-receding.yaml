@@ -1,6 +1,6 @@
 name: hard-receding
 description: "Hard case: a receding projectile (u = -1) pulls on the paper's sandwich: tension, two rarefactions"
-# Stability suite (issue 6, SPEC.md "Hard cases"). Exact state between the two fans:
+# Stability suite (tests/test_hard_cases.py). Exact state between the two fans:
 # u* = -0.5, rho* = exp(-1/2) = 0.6065, p* = -0.3935 (tension; the EoS allows it down to
 # p = -rho0/Ca). Tension is where SPH is prone to the tensile (clumping) instability.
 materials:

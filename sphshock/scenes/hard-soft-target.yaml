@@ -1,6 +1,6 @@
 name: hard-soft-target
 description: "Hard case: a stiff projectile (Ca = 1, u = 1) into a soft target (Ca = 9): the target is compressed 5.2 times"
-# Stability suite (issue 6, SPEC.md "Hard cases"). Exact impact state (sphshock exact
+# Stability suite (tests/test_hard_cases.py). Exact impact state (sphshock exact
 # hard-soft-target --time 0.1): u* = 0.614, p* = 0.467; the projectile is compressed to
 # rho = 1.467, the target to rho = 5.204. The compressed target's smoothing length falls
 # 5.2 times, so the CFL factor (20) of the initial state (cfl) is 5.2 times larger there.

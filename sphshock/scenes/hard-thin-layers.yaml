@@ -1,6 +1,6 @@
 name: hard-thin-layers
 description: "Hard case: 16 layers alpha|beta of 0.025 each (5 particles, 4.2 h at n = 200) hit by projectile gamma"
-# Stability suite (issue 6, SPEC.md "Hard cases"). The paper's materials (beta: rho0 0.5,
+# Stability suite (tests/test_hard_cases.py). The paper's materials (beta: rho0 0.5,
 # Ca 0.25, the same impedance as alpha) in a stack of 16 layers on [0.5, 0.9), each only a
 # few smoothing lengths thick (h = 1.2/n_per_length), then alpha behind it.
 materials:

@@ -1,5 +1,5 @@
 name: zisis2013
-description: "The paper's benchmark: projectile gamma (u = 1) on the sandwich alpha|beta|alpha (SPEC.md, 2)"
+description: "The paper's benchmark: projectile gamma (u = 1) on the sandwich alpha|beta|alpha"
 materials:
   alpha: {rho0: 1.0, Ca: 1.0}
   beta:  {rho0: 0.5, Ca: 0.25}

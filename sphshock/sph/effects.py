@@ -1,4 +1,4 @@
-"""Which terms a scene needs, and why (SPEC.md, "Effects a scene calls for").
+"""Which terms a scene needs, and why.
 
 Each effect of a scene is `on`, `off` or `auto`; `plan_effects` turns the scene
 into an `EffectsPlan` of booleans with a one-line reason for each. The plan

@@ -56,7 +56,7 @@ def make_particles(scene: Scene) -> Particles:
     """Particles on the lattice x_i = i dx, dx = 1/n_l, with m_i = rho0_k dx (eq. 18).
 
     A particle belongs to the layer whose index range holds it, so rounding
-    never moves a particle across an interface (SPEC.md, 7).
+    never moves a particle across an interface.
     """
     dx = 1.0 / scene.n_per_length
     names = scene.material_names
@@ -366,7 +366,7 @@ def _state_failure(snapshot: dict, particles: Particles, scene: Scene, t, step) 
 
 
 def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) -> dict | None:
-    """Momentum must stay at round-off, and energy may only be dissipated (SPEC.md).
+    """Momentum must stay at round-off, and energy may only be dissipated.
 
     Momentum drift is measured against |J(0)|, or against the impact momentum
     scale sum m |u| when J(0) = 0; energy against E(0) (or that same scale).

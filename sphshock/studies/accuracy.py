@@ -7,8 +7,9 @@ smoothing length through the CFL factor and alpha_rho on a few values, and answe
 
 - **Work-precision.** Per case the plateau error (mean and largest relative error of
   ``variable`` on the headline plateaus, worst over the output times; the same measure as
-  `sphshock.summary_figures.worst_over_table`), the whole-profile L1 error and the interface
-  oscillation (all from `sphshock.errors.error_table` against the exact solution), against
+  `sphshock.analysis.selection.worst_over_table`), the whole-profile L1 error and the interface
+  oscillation (all from `sphshock.analysis.plateau_errors.error_table` against the exact
+  solution), against
   the solver's wall time of the time loop. One curve per scene and alpha_rho; per curve the
   fitted convergence order q (error ~ n^-q, least squares in log-log over
   n >= ``fit_min_n_per_length``); per scene and measure the Pareto front (no other setting
@@ -23,12 +24,12 @@ smoothing length through the CFL factor and alpha_rho on a few values, and answe
   the error it costs or saves. A run that becomes unstable is recorded as such (its
   time, step and criterion), not hidden.
 
-Runs of the resolution grid are ordinary cases (`sphshock.study.Case`, made by the
+Runs of the resolution grid are ordinary cases (`sphshock.studies.grid.Case`, made by the
 workflow's ``simulate`` rule under ``results/runs/``); the effect runs, whose switches a
 case path does not encode, have paths of their own under ``results/accuracy/effects/``.
 Everything is written to ``results/accuracy_cost.nc`` (the numbers behind every figure)
 and a text table. Timings depend on the machine and its load: compare ratios measured
-side by side. Run as ``python -m sphshock.accuracy {summarize,figures,table} ...``.
+side by side. Run as ``sphshock accuracy {summarize,figures,table} ...``.
 """
 
 from __future__ import annotations

@@ -58,7 +58,7 @@ def scene_points(cases: pd.DataFrame) -> dict:
 def curves(summary: xr.Dataset, points: dict, variable: str = "rho") -> xr.Dataset:
     """Per scene (layout), alpha_rho and n_per_length: errors and cost of each case.
 
-    `summary` is `sphshock.summary.build_summary`'s dataset of the accuracy cases; `points`
+    `summary` is `sphshock.studies.summary.build_summary`'s dataset of the accuracy cases; `points`
     maps each layout to its values of the other axes (`scene_points`). Errors of runs that
     did not complete are NaN (they stopped before the last output time).
     """
@@ -475,9 +475,9 @@ def finish(
     ds.attrs = {
         "title": "sphshock accuracy and cost: work-precision, convergence, cost of each effect",
         "Conventions": "CF-1.10",
-        "source": f"sphshock {code_version()} (sphshock.accuracy)",
+        "source": f"sphshock {code_version()} (sphshock accuracy summarize)",
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
-        " sphshock.accuracy",
+        " sphshock accuracy summarize",
         "variable": variable,
         "target_measure": target,
         "cost_measure": ds.attrs.get("cost_measure", "wall_seconds"),

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 title: sphshock parameter study
 description: >
   The workflow config (config/config.yaml). The study is the union of the grids; each
-  grid is the product of its axes. See sphshock/study.py for how a case becomes a scene.
+  grid is the product of its axes. See sphshock/studies/grid.py for how a case becomes a scene.
 type: object
 additionalProperties: false
 required: [t_end, output_times, layouts, grids]
@@ -174,7 +174,7 @@ properties:
 
   accuracy:
     description: >
-      the accuracy and cost study (sphshock/accuracy.py; `snakemake -j2 accuracy_cost`):
+      the accuracy and cost study (sphshock/studies/accuracy.py; `snakemake -j2 accuracy_cost`):
       its own grids of cases (expanded like the study's), the error measure and thresholds
       of the cheapest-setting table, and the effect runs
     type: object
@@ -265,7 +265,7 @@ properties:
 
   stability:
     description: >
-      the stability map (sphshock/stability.py; `snakemake -j2 stability_map`): its own grids
+      the stability map (sphshock/studies/stability.py; `snakemake -j2 stability_map`): its own grids
       of cases (expanded like the study's, with its t_end, output_times and time step), and the
       error measure and threshold above which a completed case counts as inaccurate
     type: object
@@ -277,7 +277,7 @@ properties:
         $ref: "#/properties/grids"
       measure:
         description: >
-          error variable of the summary (sphshock.errors' table, e.g. p_mean_rel_error,
+          error variable of the summary (the error table of sphshock.analysis.plateau_errors, e.g. p_mean_rel_error,
           rho_mean_rel_error), taken worst over the output times and the headline plateaus
         type: string
         default: p_mean_rel_error
@@ -297,7 +297,7 @@ properties:
 
   treatments:
     description: >
-      interface treatments side by side (sphshock/treatments.py; `snakemake -j2 treatments`):
+      interface treatments side by side (sphshock/studies/treatments.py; `snakemake -j2 treatments`):
       grids like the study's, with mass_flux_form as an axis
     type: object
     additionalProperties: false

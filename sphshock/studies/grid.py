@@ -1,7 +1,7 @@
 """The study: a workflow config expanded into cases, each a scene, its overrides and a path.
 
 A config (``config/config.yaml``, checked against
-``workflow/schemas/config.schema.yaml``) declares
+``sphshock/studies/config.schema.yaml``) declares
 
 - ``layouts``: the layer geometries. Each names a base scene (a built-in name or a
   YAML path) and may replace its layers (``layers:`` a list, or ``stack:`` equal

@@ -2,15 +2,16 @@
 
 The study is the ``stability:`` block of the workflow config (``snakemake -j2 stability_map``,
 not part of the default sweep): its ``grids`` are expanded exactly like the study's
-(`sphshock.study.Study`, with the config's ``t_end``, ``output_times`` and time step), so each
+(`sphshock.studies.grid.Study`, with the config's ``t_end``, ``output_times`` and time
+step), so each
 case is an ordinary run under ``results/runs/`` made by the ``simulate`` rule, and the
-summary (`sphshock.summary`) gathers each run's status and error table. This module reads
+summary (`sphshock.studies.summary`) gathers each run's status and error table. This module reads
 that summary and
 
 - **classifies each case** (`classify`):
   ``unstable``   the run was stopped by the stability guard (its criterion and time kept);
   ``inaccurate`` it completed, but the worst plateau error ``measure`` over the output times
-                 and the headline plateaus (`sphshock.summary_figures.worst_over_table`: the
+                 and the headline plateaus (`sphshock.analysis.selection.worst_over_table`: the
                  disturbed plateaus beside a material interface with at least 5 particles in
                  their interior) is above ``threshold``;
   ``stable``     it completed within the threshold;
@@ -28,7 +29,7 @@ that summary and
 The answer to the paper's open question is `answer_lines`: per alpha_rho the largest density
 ratio of each order that is stable on every layout and resolution of the grid at equal
 stiffness (Ca ratio 1), and the same over all Ca ratios. Run as
-``python -m sphshock.stability map SUMMARY.nc ...`` (see ``--help``). Figures are drawn
+``sphshock stability-map SUMMARY.nc ...`` (see ``--help``). Figures are drawn
 with matplotlib (Agg), imported only there.
 """
 

@@ -2,7 +2,7 @@
 
 Input is the case table the workflow writes (``results/cases.tsv``, one row per
 case: the axes and the paths of its run, benchmark and log; see
-`sphshock.study.Study.write_case_table`). For each case it gathers
+`sphshock.studies.grid.Study.write_case_table`). For each case it gathers
 
 - the run's attributes: status (the stability outcome), solver wall and CPU time,
   compile time, peak memory, particle-steps per second, dt, particles, steps;
@@ -10,7 +10,7 @@ case: the axes and the paths of its run, benchmark and log; see
 - the Snakemake benchmark of its job: wall time, CPU time and memory of the whole
   job (start-up included; memory is sampled every 0.5 s, so short jobs under-report
   it: the run's own `peak_rss_mb` is the better number);
-- the error table of `sphshock.errors.error_table(ds, margin_h)` (plateau errors,
+- the error table of `sphshock.analysis.plateau_errors.error_table(ds, margin_h)` (plateau errors,
   interface oscillations, shock positions, L1 errors, keyed by output time and
   plateau), whatever numeric variables it has.
 
@@ -20,7 +20,7 @@ alpha_rho``
 error table's own (``time, plateau``). It is written as netCDF (netCDF4 engine,
 temporary file then rename) and as a tidy CSV with one row per case, time and plateau.
 
-This module computes no physics: the errors come from `sphshock.errors`.
+This module computes no physics: the errors come from `sphshock.analysis.plateau_errors`.
 """
 
 from __future__ import annotations
@@ -119,7 +119,7 @@ COORDINATES = {
         "1",
     ),
     "time": ("output time", "1"),
-    "plateau": ("plateau of the exact solution (see sphshock.errors)", ""),
+    "plateau": ("plateau of the exact solution (see sphshock.analysis.plateau_errors)", ""),
 }
 
 
@@ -221,7 +221,7 @@ def reference_cells_for(ds: xr.Dataset, cells: int) -> int:
     """Cells of the Godunov reference for a run, given `cells` for the paper's case.
 
     The reference's cost grows like N^2 c_max t_max; like
-    `sphshock.exact.default_reference_cells`, N is scaled to keep that cost, and capped
+    `sphshock.exact.godunov.default_reference_cells`, N is scaled to keep that cost, and capped
     at `cells` (at least MIN_REFERENCE_CELLS)."""
     from sphshock.analysis.plateau_errors import run_scene
 
@@ -415,12 +415,12 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
     ds.attrs = {
         "title": "sphshock parameter study: plateau errors, cost and stability per case",
         "Conventions": "CF-1.10",
-        "source": f"sphshock {code_version()} (sphshock.summary)",
+        "source": f"sphshock {code_version()} (sphshock summarize)",
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
-        " sphshock.summary",
+        " sphshock summarize",
         "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form and "
         "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
-        "time and plateau key the error table of sphshock.errors (plateau is "
+        "time and plateau key the error table of sphshock.analysis.plateau_errors (plateau is "
         "the table's row key within a time; see kind and label)",
         "margin_h": float(margin_h),
         "reference_cells": int(reference_cells or 0),

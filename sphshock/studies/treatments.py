@@ -1,13 +1,13 @@
-"""Interface treatments side by side (issue 8): the comparison behind `snakemake treatments`.
+"""Interface treatments side by side: the comparison behind `snakemake treatments`.
 
 The treatments are the forms of the dissipative density term, ``effects.mass_flux_form``:
 ``paper`` (eq. 23), ``volume`` (23 with the density relaxed to the particle spacing) and
 ``delta`` (delta-SPH density diffusion in pressure form). The config block
 ``treatments:`` declares grids like the main study's (with ``mass_flux_form`` as an axis);
 its runs are ordinary cases under ``results/runs/`` and their summary is
-`sphshock.summary`'s. This module reduces that summary to one row per case
+`sphshock.studies.summary`'s. This module reduces that summary to one row per case
 (`case_measures`), draws the work-precision comparison (`work_precision_figure`), and
-checks the issue's headline on the paper's benchmark (`headline`).
+checks the headline on the paper's benchmark (`headline`).
 """
 
 from __future__ import annotations
