@@ -348,6 +348,7 @@ def test_text_report_names_the_unstable_effect(tiny_effect_records):
 # --- the workflow: the study is its own target ----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_accuracy_target_has_the_jobs_its_block_implies(tmp_path):
     # (that the default sweep has no accuracy job is test_workflow's DAG count test)
     from test_workflow import job_counts, snakemake, workflow_copy

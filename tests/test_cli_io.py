@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from sphshock import io
+from sphshock import __version__, io
 from sphshock.cli import EXIT_BAD_INPUT, EXIT_UNSTABLE, main
 from sphshock.scene import scene_from_dict
 
@@ -46,7 +46,7 @@ def test_run_writes_a_self_describing_dataset(tmp_path):
         settings = json.loads(ds.attrs["settings"])
         assert settings["dt"] == 1e-4 and settings["alpha_rho"] == 0.4
         assert set(json.loads(ds.attrs["effects"])) == {"variable_h", "viscosity", "mass_flux"}
-        assert ds.attrs["code_version"].startswith("0.1.0")
+        assert ds.attrs["code_version"].startswith(__version__)
         assert ds.attrs["n_steps"] == 200 and ds.attrs["particle_steps_per_second"] > 0
         assert ds.attrs["wall_seconds"] > 0
         assert float(ds.total_mass[0]) == pytest.approx(0.5 + 0.2 + 0.1 + 0.2)

@@ -40,6 +40,8 @@ from test_workflow import workflow_copy
 
 from sphshock.studies.summary import summary_differences
 
+pytestmark = [pytest.mark.slow, pytest.mark.slurm]  # starts a SLURM cluster
+
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "scripts" / "slurm" / "start_cluster.sh"
 STOP = ROOT / "scripts" / "slurm" / "stop_cluster.sh"

@@ -36,6 +36,8 @@ PACKAGE = ROOT / "sphshock"
 # (--configfile takes several files: targets go before it, further files after it)
 TEST_CONFIG = ["--configfile", "config/test.yaml"]
 
+pytestmark = pytest.mark.slow  # each test runs Snakemake (the sweep fixture: ~35 s)
+
 
 def workflow_copy(where: Path) -> Path:
     """The workflow's files (not results/, logs/ or .snakemake/) in a fresh directory."""
@@ -165,12 +167,19 @@ def test_larger_study_is_one_file_away(tmp_path):
     assert counts["simulate"] > 3 * expected_jobs(merged_config())["simulate"]
 
 
-def test_lint_only_asks_for_software_environments(tmp_path):
-    work = workflow_copy(tmp_path / "wf")
-    _, output = snakemake(work, "--lint", check=False)
-    findings = [line.strip() for line in output.splitlines() if line.strip().startswith("*")]
-    assert findings, output[-2000:]
-    assert all("conda environment or container" in line for line in findings), findings
+def test_lint_only_asks_for_software_environments():
+    """scripts/lint_workflow.sh: `snakemake --lint` finds nothing but the deliberate lack of
+    conda environments (the workflow runs in the pip environment)."""
+    proc = subprocess.run(
+        [str(ROOT / "scripts" / "lint_workflow.sh")],
+        cwd=ROOT,
+        env=ENV,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+    assert "no findings but the deliberate one" in proc.stdout
 
 
 @pytest.mark.parametrize(
