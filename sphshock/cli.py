@@ -1,5 +1,7 @@
-"""The one command, `sphshock VERB ...`: one case, the exact solution, the errors of a run,
-and the steps of the workflow's studies (every rule calls one verb).
+"""sphshock: SPH runs, exact solutions and the steps of the workflow's studies, one command.
+
+`sphshock VERB ...` runs one case, gives the exact solution or the errors of a run, or does
+one step of a study (every workflow rule calls one verb).
 
 Every verb validates its input first and reports a bad scene, config or setting in one
 line naming the field, with exit status 2, before any work starts. Each verb imports the
@@ -59,6 +61,15 @@ def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> Non
     )
 
 
+def _margin_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--margin-h",
+        type=float,
+        default=DEFAULT_MARGIN_H,
+        help="plateau margin in smoothing lengths",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sphshock", description=__doc__.splitlines()[0], formatter_class=_Formatter
@@ -103,12 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = verb("errors", "plateau errors of a run against the exact solution")
     p.add_argument("run", type=Path, help="a run's netCDF file")
     p.add_argument("--out", type=Path, help="write the table (.nc or .csv)")
-    p.add_argument(
-        "--margin-h",
-        type=float,
-        default=DEFAULT_MARGIN_H,
-        help="plateau margin in smoothing lengths",
-    )
+    _margin_argument(p)
 
     # --- the workflow's steps -------------------------------------------------------------
     p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
@@ -135,12 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
     p.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
     p.add_argument("--layout", help="only the cases of this layout")
-    p.add_argument(
-        "--margin-h",
-        type=float,
-        default=DEFAULT_MARGIN_H,
-        help="plateau margin in smoothing lengths",
-    )
+    _margin_argument(p)
     p.add_argument(
         "--reference-cells",
         type=int,
@@ -205,12 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
         help="the time of the work-precision axis, fronts and cheapest settings",
     )
-    s.add_argument(
-        "--margin-h",
-        type=float,
-        default=DEFAULT_MARGIN_H,
-        help="plateau margin in smoothing lengths",
-    )
+    _margin_argument(s)
     s.add_argument("--reference-cells", type=int, help="as for `sphshock summarize`")
     s.add_argument("--out", type=Path, required=True, help="accuracy_cost.nc")
     s.add_argument("--text", type=Path, help="write the text table here too")
