@@ -42,6 +42,14 @@ def wave_slope(p, K: MaterialState):
     return K.c * K.Ca / rho
 
 
+def assert_cavitates(L: MaterialState, R: MaterialState):
+    """The root of g lies where a side is below 1e-6 rho0: g >= 0 already at that point
+    (computed here with this file's own wave curves)."""
+    p_floor = max(K.rho0 * (1e-6 - 1) / K.Ca for K in (L, R))
+    g = wave_curve(p_floor, L) + wave_curve(p_floor, R) + R.u - L.u
+    assert g >= -1e-12 * (abs(L.u) + abs(R.u) + L.c + R.c), (L, R, g)
+
+
 def brentq_star(L: MaterialState, R: MaterialState):
     lo = max(-L.rho0 / L.Ca, -R.rho0 / R.Ca) * (1 - 1e-12)
     g = lambda p: wave_curve(p, L) + wave_curve(p, R) + R.u - L.u  # noqa: E731
@@ -105,10 +113,7 @@ def test_star_state_matches_independent_solve_and_jump_conditions(
     try:
         sol = riemann(L, R)
     except CavitationError:
-        # then the root lies where a side is below 1e-6 rho0: g >= 0 already at that point
-        p_floor = max(K.rho0 * (1e-6 - 1) / K.Ca for K in (L, R))
-        g = wave_curve(p_floor, L) + wave_curve(p_floor, R) + R.u - L.u
-        assert g >= -1e-12 * (abs(L.u) + abs(R.u) + L.c + R.c)
+        assert_cavitates(L, R)
         return
     p_ref = brentq_star(L, R)
     # attainable accuracy: round-off of the pressures, momenta and of p = (rho - rho0)/Ca
@@ -332,7 +337,11 @@ def test_chain_of_random_layers_conserves(layers):
     scene = scene_from_dict(data)
     try:
         pattern = wave_pattern(scene)
-    except CavitationError:
+    except CavitationError as err:
+        # only a real cavitation may end the example: the Riemann problem it names has no
+        # star state above 1e-6 rho0 on both sides
+        assert err.left is not None and err.right is not None, str(err)
+        assert_cavitates(err.left, err.right)
         return
     m0, j0 = initial_totals(scene)
     u_max = max(abs(u) for *_, u in layers)

@@ -69,7 +69,7 @@ def plan(variable_h=True, viscosity=True, mass_flux=True, form="paper"):
 )
 def test_numba_rates_equal_all_pairs_numpy(switches):
     x, u, rho, mass, rho0, Ca = random_state()
-    numerics = Numerics(kappa=12.0, alpha_rho=0.4, alpha_u=1.0, beta=2.0, eta=1.2)
+    numerics = Numerics(kappa=4.0, alpha_rho=0.4, alpha_u=1.0, beta=2.0, eta=1.2)
     h_fixed = 1.2 * mass / rho0
     drho, du, omega = evaluate_rates(
         x, u, rho, mass, rho0, Ca, numerics, plan(*switches), h=None if switches[0] else h_fixed
@@ -82,7 +82,7 @@ def test_numba_rates_equal_all_pairs_numpy(switches):
         rho0,
         Ca,
         eta=1.2,
-        kappa=12.0,
+        kappa=4.0,
         alpha_u=1.0,
         beta=2.0,
         alpha_rho=0.4,
@@ -103,7 +103,7 @@ def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
     """Each form of the dissipative density term, on a layered random state (so that the
     volume form has particles far from an interface and near one)."""
     x, u, rho, mass, rho0, Ca = random_state(n=90, seed=3, layered=True)
-    numerics = Numerics(kappa=12.0, alpha_rho=0.7, alpha_u=1.0, beta=2.0, eta=1.2)
+    numerics = Numerics(kappa=4.0, alpha_rho=0.7, alpha_u=1.0, beta=2.0, eta=1.2)
     h_fixed = 1.2 * mass / rho0
     drho, du, _ = evaluate_rates(
         x,
@@ -124,7 +124,7 @@ def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
         rho0,
         Ca,
         eta=1.2,
-        kappa=12.0,
+        kappa=4.0,
         alpha_u=1.0,
         beta=2.0,
         alpha_rho=0.7,
@@ -140,7 +140,7 @@ def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
         rho0,
         Ca,
         eta=1.2,
-        kappa=12.0,
+        kappa=4.0,
         alpha_u=1.0,
         beta=2.0,
         alpha_rho=0.7,
@@ -188,12 +188,12 @@ def test_pair_buffer_overflow_is_reported_not_written_past():
 def test_omega_from_volumes_equals_all_pairs_and_eq_12_in_a_uniform_material():
     """numerics.omega = volume: Omega_i = 1 + sum_j (m_j/rho_j) W_ij (2 q^2 - 1)."""
     x, u, rho, mass, rho0, Ca = random_state(n=90, seed=5, layered=True)
-    numerics = Numerics(kappa=12.0, alpha_rho=0.4, omega="volume")
+    numerics = Numerics(kappa=4.0, alpha_rho=0.4, omega="volume")
     drho, du, omega = evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan())
     ref_drho, ref_du, ref_omega, _ = allpairs.rates(
-        x, u, rho, mass, rho0, Ca, kappa=12.0, alpha_rho=0.4, omega_form="volume"
+        x, u, rho, mass, rho0, Ca, kappa=4.0, alpha_rho=0.4, omega_form="volume"
     )
-    _, _, mass_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=12.0, alpha_rho=0.4)
+    _, _, mass_omega, _ = allpairs.rates(x, u, rho, mass, rho0, Ca, kappa=4.0, alpha_rho=0.4)
     assert np.abs(omega - mass_omega).max() > 1e-3  # the two forms differ here
     assert np.allclose(omega, ref_omega, rtol=1e-12, atol=0)
     assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()
@@ -207,3 +207,86 @@ def test_omega_from_volumes_equals_all_pairs_and_eq_12_in_a_uniform_material():
     )
     _, _, by_mass = evaluate_rates(x, np.zeros(n), rho, mass, rho0, Ca, Numerics(), plan())
     assert np.allclose(by_volume, by_mass, rtol=1e-14, atol=0)
+
+
+# --- the scheme's own support, kappa = 4, on states where h varies strongly ----------------
+
+
+@pytest.fixture(scope="module")
+def run_states():
+    """Synchronised states of real runs at the scheme's kappa = 4: the paper's sandwich at
+    n_l = 100 behind the first shock (t = 0.1: shock, the 2:1 density jump alpha|beta, a
+    free end) and after the reflections (t = 0.35), and a 1:100 light layer between heavy
+    ones (hard-light-in-heavy at t = 0.05, where h jumps 100-fold across the contacts)."""
+    from sphshock.scene import load_scene
+    from sphshock.sph.effects import plan_effects
+    from sphshock.sph.solver import run
+
+    states = []
+    for name, overrides, times in [
+        ("zisis2013", {"n_per_length": 100}, (0.1, 0.35)),
+        (
+            "hard-light-in-heavy",
+            {
+                "n_per_length": 100,
+                "t_end": 0.05,
+                "output_times": [0.05],
+                "numerics.omega": "volume",
+            },
+            (0.05,),
+        ),
+    ]:
+        scene = load_scene(name, overrides)
+        result = run(scene, plan_effects(scene), progress=False)
+        assert result.completed, result.failure
+        for t in times:
+            states.append((f"{name}@{t:g}", result.states[result.times.index(t)], result.particles))
+    return states
+
+
+SWITCH_COMBINATIONS = [
+    (variable_h, viscosity, form, omega)
+    for variable_h in (True, False)
+    for viscosity in (True, False)
+    for form in (None, "paper", "volume", "delta")
+    for omega in (("mass", "volume") if variable_h else ("mass",))  # Omega = 1 without h
+]
+
+
+@pytest.mark.parametrize(
+    "variable_h, viscosity, form, omega",
+    SWITCH_COMBINATIONS,
+    ids=[
+        f"h{int(v)}-visc{int(s)}-{f or 'nomassflux'}-omega_{o}"
+        for v, s, f, o in SWITCH_COMBINATIONS
+    ],
+)
+def test_numba_equals_all_pairs_at_kappa_4_on_run_states(
+    run_states, variable_h, viscosity, form, omega
+):
+    """At kappa = 4 the kernel weight at the cut-off is e^-16 ~ 1e-7 of its peak, so the
+    truncation at kappa max(h_i, h_j) (which pairs count, and with which h) shows in the
+    rates far above 1e-12: every effect combination, mass-flux form and Omega form on
+    states whose h varies several-fold."""
+    numerics = Numerics(kappa=4.0, alpha_rho=0.4, alpha_u=1.0, beta=2.0, eta=1.2, omega=omega)
+    effects = plan(variable_h, viscosity, form is not None, form or "paper")
+    for label, state, particles in run_states:
+        h_ratio = state["h"].max() / state["h"].min()
+        assert h_ratio > 1.5 or not variable_h, (label, h_ratio)
+        drho, du, omega_numba = evaluate_rates(
+            state["x"],
+            state["u"],
+            state["rho"],
+            particles.mass,
+            particles.rho0,
+            particles.Ca,
+            numerics,
+            effects,
+            h=state["h"],
+        )
+        ref_drho, ref_du, ref_omega, _ = allpairs.state_rates(state, particles, numerics, effects)
+        scale_rho = np.abs(ref_drho).max() or 1.0
+        scale_u = np.abs(ref_du).max() or 1.0
+        assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, label
+        assert np.abs(du - ref_du).max() <= 1e-12 * scale_u, label
+        assert np.allclose(omega_numba, ref_omega, rtol=1e-12, atol=0), label

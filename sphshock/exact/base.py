@@ -11,7 +11,14 @@ EPS = 2.220446049250313e-16
 
 
 class CavitationError(ValueError):
-    """The Riemann problem has no physical solution: a material would be torn apart."""
+    """The Riemann problem has no physical solution: a material would be torn apart.
+
+    `left` and `right` are the two states of the Riemann problem that cavitates (None where
+    the error does not come from one)."""
+
+    def __init__(self, message: str, left=None, right=None):
+        super().__init__(message)
+        self.left, self.right = left, right
 
 
 class ExactSolutionError(RuntimeError):

@@ -185,7 +185,9 @@ def riemann(
             f"{right}: the materials are pulled apart (u_R - u_L = {right.u - left.u:.6g}, "
             f"p_L = {left.p:.6g}, p_R = {right.p:.6g}) so hard that the rarefactions would "
             f"stretch a material below {min_density_fraction:g} of its rho0 (cavitation); the "
-            f"linear EoS with unlimited tension does not describe such a state"
+            f"linear EoS with unlimited tension does not describe such a state",
+            left=left,
+            right=right,
         )
     if status != STATUS_OK:
         raise ExactSolutionError(
