@@ -192,26 +192,41 @@ def test_soft_target_compressed_five_times_is_stable_and_its_projectile_accurate
 
 
 @pytest.mark.parametrize("alpha_rho, low, high", [(0.0, 0.06, 0.08), (0.4, 0.11, 0.13)])
-def test_soft_target_compressed_plateau_is_low_at_every_resolution(alpha_rho, low, high):
-    """The disagreement with the exact solution, and its cause. The compressed target
-    (exact rho = 5.204) is 6.8 % low with viscosity only and 12.1 % low with alpha_rho = 0.4,
-    at n = 100 as at 200 and 400 (measured): no convergence. Omega of eq. (12), summed over
-    masses, sees the 3.5x denser target across the contact; computed from the neighbours'
-    volumes (a change in kernels.py, not made here) the same run gives rho = 5.246 (+0.8 %).
+def test_soft_target_plateau_keeps_the_paper_schemes_omega_bias(alpha_rho, low, high):
+    """What this guards: the paper's scheme as published, including its known error. The
+    compressed target (exact rho = 5.204) reads 6.8 % low with viscosity only and 12.1 % low
+    with alpha_rho = 0.4, at n = 100 as at 200 and 400 (measured): no convergence, so the
+    error is the scheme's, not the resolution's. Its cause is eq. (12)'s Omega, summed over
+    masses, which sees the 3.5x denser target across the contact: the same runs with
+    Omega from the neighbours' volumes (numerics.omega = volume) are within 1 % at
+    alpha_rho = 0 (measured +0.68 %, +0.89 %), and only the mass flux's bias remains at
+    alpha_rho = 0.4 (-8.2 %, -7.4 %). A change of the paper's scheme that moved this bias
+    fails here; a better scheme belongs beside it (numerics options), not in its place.
     """
-    biases = []
+    biases, volume_biases = [], []
     for n in (100, 200):
-        result = cached_run(
-            "hard-soft-target", f"n_per_length={n}", f"numerics.alpha_rho={alpha_rho}"
-        )
-        assert_stable(result)
-        plateaus, _ = error_rows(result, [0.35])
-        target = plateaus[plateaus.label.str.contains("alpha")]
-        assert len(target) == 1
-        biases.append(float(target.rho_mean_bias.iloc[0]))
-    print(f"alpha_rho = {alpha_rho}: compressed-target rho bias at n = 100, 200: {biases}")
+        for omega, out in (("mass", biases), ("volume", volume_biases)):
+            result = cached_run(
+                "hard-soft-target",
+                f"n_per_length={n}",
+                f"numerics.alpha_rho={alpha_rho}",
+                f"numerics.omega={omega}",
+            )
+            assert_stable(result)
+            plateaus, _ = error_rows(result, [0.35])
+            target = plateaus[plateaus.label.str.contains("alpha")]
+            assert len(target) == 1
+            out.append(float(target.rho_mean_bias.iloc[0]))
+    print(
+        f"alpha_rho = {alpha_rho}: compressed-target rho bias at n = 100, 200: {biases}; "
+        f"with Omega from volumes {volume_biases}"
+    )
     assert all(-high <= b <= -low for b in biases)
     assert abs(biases[1] - biases[0]) < 0.01  # not a resolution error
+    if alpha_rho == 0.0:
+        assert all(0.005 <= b <= 0.011 for b in volume_biases)  # the cause is Omega
+    else:
+        assert all(-0.09 <= b <= -0.07 for b in volume_biases)  # the mass flux's share
 
 
 # --- many thin layers -------------------------------------------------------------------------

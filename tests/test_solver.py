@@ -189,22 +189,30 @@ def first_plateau_means(result, t=0.1, margin_h=4.0):
     return state["rho"][inside].mean(), state["p"][inside].mean(), shocked[0]
 
 
-def test_paper_first_plateau_at_t_0_1(paper_runs):
-    """The paper's rho* = 1.640, p* = 0.640 (its Fig. 3).
+# Signed relative errors of the first plateau's interior means (n_l = 400, t = 0.1) against
+# the exact rho* = 1.64039, p* = 0.64039, as measured: alpha_rho = 0: rho -0.263 %,
+# p -0.674 %; alpha_rho = 0.4: rho -0.840 %, p -2.153 %. The windows sit just outside: a
+# mass flux 70 % too strong (alpha_rho = 0.68) reads rho -1.19 %, p -3.05 %, and 40 % too
+# weak (0.24) rho -0.62 %, p -1.60 %; both fall outside the alpha_rho = 0.4 window.
+FIRST_PLATEAU_WINDOWS = {
+    0.0: {"rho": (-0.0030, -0.0023), "p": (-0.0075, -0.0060)},
+    0.4: {"rho": (-0.0090, -0.0078), "p": (-0.0230, -0.0200)},
+}
 
-    Measured (n_l = 400): alpha_rho = 0: rho -0.24%, p -0.61%; alpha_rho = 0.4: rho -0.82%,
-    p -2.09% (the mass-flux bias). With p = rho - 1 a density error becomes
-    rho/(rho - 1) = 2.56 times larger in p, so the rho bound of 0.3% allows p 0.77%; the p
-    bound below is the measured value with slack, not the 0.6% first asked for. Most of
-    the alpha_rho = 0 error is eq. (12)'s Omega, which does not match (13): see
-    `test_evolved_density_matches_the_spacing_only_with_the_omega_of_13`.
+
+def test_paper_first_plateau_at_t_0_1(paper_runs):
+    """The paper's rho* = 1.640, p* = 0.640 (its Fig. 3), read low by the scheme.
+
+    With p = rho - 1 a density error becomes rho/(rho - 1) = 2.56 times larger in p. Most of
+    the alpha_rho = 0 error is eq. (12)'s Omega, which does not match (13) (see
+    `test_evolved_density_matches_the_spacing_only_with_the_omega_of_13`); the rest at
+    alpha_rho = 0.4 is the mass flux's bias. The paper's scheme must stay as published, so
+    the windows are two-sided.
     """
-    for alpha, (rho_tol, p_tol) in {0.0: (0.003, 0.0065), 0.4: (0.015, 0.03)}.items():
+    for alpha, windows in FIRST_PLATEAU_WINDOWS.items():
         rho, p, exact = first_plateau_means(paper_runs[alpha])
         assert round(exact.rho, 3) == 1.640 and round(exact.p, 3) == 0.640
-        print(
-            f"alpha_rho = {alpha}: plateau rho = {rho:.4f} ({rho / 1.640 - 1:+.2%}), "
-            f"p = {p:.4f} ({p / 0.640 - 1:+.2%})"
-        )
-        assert abs(rho / 1.640 - 1) <= rho_tol
-        assert abs(p / 0.640 - 1) <= p_tol
+        errors = {"rho": rho / exact.rho - 1, "p": p / exact.p - 1}
+        print(f"alpha_rho = {alpha}: rho {errors['rho']:+.3%}, p {errors['p']:+.3%}")
+        for name, (low, high) in windows.items():
+            assert low <= errors[name] <= high, (alpha, name, errors[name])

@@ -196,7 +196,11 @@ def test_runtime_and_memory_requests_grow_with_the_work(study):
     small = study.runtime_minutes(st.Case("sandwich", 100, 0.25, 1.0, 0.4))
     large = study.runtime_minutes(st.Case("sandwich", 6400, 0.25, 1.0, 0.4))
     assert 5 <= small < large
-    assert study.memory_mb(st.Case("sandwich", 6400, 0.25, 1.0, 0.4)) > 1000
+    # the request grows with the stored outputs (8 variables x 8 bytes x particles x times,
+    # doubled): 7040 particles at 4 output times ask 3 MB more than 110 particles
+    small_mb = study.memory_mb(st.Case("sandwich", 100, 0.25, 1.0, 0.4))
+    large_mb = study.memory_mb(st.Case("sandwich", 6400, 0.25, 1.0, 0.4))
+    assert small_mb >= 1000 and large_mb - small_mb == 3
 
 
 # --- summary on fake runs and a fake error table -----------------------------------------
