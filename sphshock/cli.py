@@ -13,13 +13,24 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import warnings
 from pathlib import Path
 
 from . import __version__
-from .scene import SceneError, builtin_scenes, load_scene
+from .checks import (
+    InputError,
+    check_inputs,
+    check_output,
+    check_time,
+    read_dataset,
+    read_run,
+    sole_writer,
+)
+from .scene import builtin_scenes, load_scene
 
+EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
 DEFAULT_MARGIN_H = 4.0
@@ -31,6 +42,13 @@ FIGURES = (
     "momentum-drift",
     "paper-profiles",
 )
+
+
+class _Parser(argparse.ArgumentParser):
+    """A usage error is one line (the verb and what is wrong) and exit status 2."""
+
+    def error(self, message):
+        self.exit(EXIT_BAD_INPUT, f"error: {self.prog}: {message} (see {self.prog} --help)\n")
 
 
 class _Formatter(argparse.HelpFormatter):
@@ -71,10 +89,13 @@ def _margin_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="sphshock", description=__doc__.splitlines()[0], formatter_class=_Formatter
     )
     parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an error, not one line"
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
     def verb(name, help_text):
@@ -263,24 +284,34 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _terminate(signum, frame):
+    """SIGTERM ends the command like SIGINT does: through the writers' clean-up, so that a
+    temporary file being written is removed."""
+    raise SystemExit(128 + signum)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     warnings.formatwarning = lambda message, *a, **k: f"warning: {message}\n"
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return COMMANDS[args.command](args)
     except Exception as err:
-        from .studies.config import StudyError
-
-        if not isinstance(err, (SceneError, StudyError)):
+        if args.debug:
             raise
-        print(f"error: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-
-
-def _study_error(message: str) -> Exception:
-    from .studies.config import StudyError
-
-    return StudyError(message)
+        # a bad scene, config, file or value (SceneError, StudyError and CavitationError
+        # are InputErrors too)
+        if isinstance(err, InputError):
+            print(f"error: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        print(
+            f"error: internal error in sphshock {args.command}: {type(err).__name__}: {err} "
+            "(run with --debug for the traceback)".replace("\n", " "),
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 # --- one case ---------------------------------------------------------------------------
@@ -288,8 +319,7 @@ def _study_error(message: str) -> Exception:
 
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
-    if args.out.suffix != ".nc":
-        raise SceneError(f"--out {args.out}: the output must be a netCDF path ending in .nc")
+    check_output(args.out, (".nc",))
     from .io import write_netcdf
     from .sph.effects import plan_effects
     from .sph.output import run_dataset
@@ -302,8 +332,9 @@ def cmd_run(args) -> int:
             f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
             file=sys.stderr,
         )
-    result = run(scene, plan, progress=False if args.quiet else None)
-    write_netcdf(run_dataset(result), args.out)
+    with sole_writer(args.out):
+        result = run(scene, plan, progress=False if args.quiet else None)
+        write_netcdf(run_dataset(result), args.out)
     if not result.completed:
         print(
             f"error: {result.failure['message']}; wrote {args.out} (status failed)", file=sys.stderr
@@ -358,6 +389,9 @@ def cmd_plan(args) -> int:
 
 def cmd_exact(args) -> int:
     scene = load_scene(args.scene, args.overrides)
+    check_time(args.time)
+    if args.out:
+        check_output(args.out, (".nc",))
     from .exact.solution import exact_dataset, plateau_table
     from .io import write_netcdf
 
@@ -368,10 +402,11 @@ def cmd_exact(args) -> int:
 
 
 def cmd_errors(args) -> int:
+    if args.out:
+        check_output(args.out, (".nc", ".csv"))
+    ds = read_run(args.run)
     from .analysis.plateau_errors import compact_table, error_table, write_error_table
-    from .io import read_netcdf
 
-    ds = read_netcdf(args.run)
     table = error_table(ds, margin_h=args.margin_h)
     print(
         f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
@@ -443,6 +478,10 @@ def cmd_warm_exact(args) -> int:
 
 
 def cmd_summarize(args) -> int:
+    check_inputs(*args.inputs, what="a case table (.tsv) or, with --merge, summary files")
+    check_output(args.out, (".nc",))
+    if args.csv:
+        check_output(args.csv, (".csv",), "--csv")
     from .io import write_csv
     from .studies.summary import build_summary, merge_summary_files, read_case_table, write_summary
 
@@ -450,7 +489,7 @@ def cmd_summarize(args) -> int:
         ds, tidy = merge_summary_files(args.inputs)
     else:
         if len(args.inputs) != 1:
-            raise _study_error("summarize: give one case table (or --merge with summary files)")
+            raise InputError("summarize: give one case table (or --merge with summary files)")
         cases = read_case_table(args.inputs[0], args.layout)
         ds, tidy = build_summary(
             cases, margin_h=args.margin_h, reference_cells=args.reference_cells
@@ -468,10 +507,10 @@ def cmd_summarize(args) -> int:
 
 
 def cmd_compare(args) -> int:
-    from .io import read_netcdf
     from .studies.summary import summary_differences
 
-    problems, compared = summary_differences(read_netcdf(args.first), read_netcdf(args.second))
+    first, second = (read_dataset(p, "a summary (.nc)") for p in (args.first, args.second))
+    problems, compared = summary_differences(first, second)
     for line in problems:
         print(line)
     print(
@@ -481,25 +520,33 @@ def cmd_compare(args) -> int:
     return 1 if problems else 0
 
 
+FIGURE_OPTIONS = {
+    "errors-vs-alpha-rho": ("layout", "n_per_length"),
+    "stability-map": ("n_per_length",),
+    "paper-profiles": ("times",),
+}
+
+
 def cmd_figure(args) -> int:
+    missing = [
+        f"--{n.replace('_', '-')}"
+        for n in FIGURE_OPTIONS.get(args.name, ())
+        if getattr(args, n) is None
+    ]
+    if missing:
+        raise InputError(f"figure {args.name}: give {' and '.join(missing)}")
+    check_inputs(*args.inputs, what="a summary (.nc), or run files")
+    check_output(args.out, (".png",))
     from .figures import summary as figures
     from .figures.profiles import profile_figure
-    from .io import read_netcdf
-
-    def needs(*names):
-        missing = [f"--{n.replace('_', '-')}" for n in names if getattr(args, n) is None]
-        if missing:
-            raise _study_error(f"figure {args.name}: give {' and '.join(missing)}")
 
     if args.name == "momentum-drift":
         out = figures.momentum_drift(args.inputs, args.out)
     elif args.name == "paper-profiles":
-        needs("times")
-        out = profile_figure(read_netcdf(args.inputs[0]), args.times, args.out)
+        out = profile_figure(read_run(args.inputs[0]), args.times, args.out)
     else:
-        ds = read_netcdf(args.inputs[0])
+        ds = read_dataset(args.inputs[0], "a summary (.nc)")
         if args.name == "errors-vs-alpha-rho":
-            needs("layout", "n_per_length")
             out = figures.errors_vs_alpha_rho(
                 ds, args.layout, args.n_per_length, args.out, args.measure
             )
@@ -508,7 +555,6 @@ def cmd_figure(args) -> int:
         elif args.name == "cost-vs-resolution":
             out = figures.cost_vs_resolution(ds, args.out)
         else:
-            needs("n_per_length")
             out = figures.stability_map(ds, args.n_per_length, args.out)
     print(f"sphshock figure: wrote {out}", file=sys.stderr)
     return 0
@@ -517,8 +563,16 @@ def cmd_figure(args) -> int:
 def cmd_accuracy(args) -> int:
     import pandas as pd
 
+    if args.step == "summarize":
+        check_inputs(args.cases, *([args.effects] if args.effects else []), what="a table (.tsv)")
+        check_output(args.out, (".nc",))
+    elif args.step == "keep-fastest":
+        check_inputs(*args.runs, what="run files")
+        check_output(args.out, (".nc",))
+    else:
+        check_inputs(args.summary, what="accuracy_cost.nc")
     from .figures.accuracy import cost_figure, effects_figure, work_precision_figure
-    from .io import read_netcdf, write_csv, write_text
+    from .io import write_csv, write_text
     from .studies.accuracy_summary import build, keep_fastest, text_report
     from .studies.summary import read_case_table, write_summary
 
@@ -547,7 +601,7 @@ def cmd_accuracy(args) -> int:
             write_text(text, args.text)
         print(text)
         return 0
-    ds = read_netcdf(args.summary)
+    ds = read_dataset(args.summary, "accuracy_cost.nc")
     if args.step == "table":
         print(text_report(ds), end="")
         return 0
@@ -559,17 +613,25 @@ def cmd_accuracy(args) -> int:
         out = getattr(args, kind)
         if out:
             if kind == "effects" and "effect_wall_seconds" not in ds:
-                raise _study_error(f"{args.summary}: the summary has no effect runs")
+                raise InputError(f"{args.summary}: the summary has no effect runs")
             print(f"sphshock accuracy: wrote {draw(ds, out)}", file=sys.stderr)
     return 0
 
 
 def cmd_stability_map(args) -> int:
+    check_inputs(args.summary, what="the stability study's summary (.nc)")
+    for path, suffix in (
+        (args.cases, ".csv"),
+        (args.limits, ".csv"),
+        (args.text, ".txt"),
+        (args.figure, ".png"),
+    ):
+        check_output(path, (suffix,), "output")
     from .figures.stability import stability_map_figure
-    from .io import read_netcdf, write_csv, write_text
+    from .io import write_csv, write_text
     from .studies.stability import classify, limits, limits_text
 
-    table = classify(read_netcdf(args.summary), args.measure, args.threshold)
+    table = classify(read_dataset(args.summary, "a summary (.nc)"), args.measure, args.threshold)
     lim = limits(table)
     text = limits_text(table, lim)
     write_csv(table, args.cases)
@@ -585,13 +647,16 @@ def cmd_stability_map(args) -> int:
 
 
 def cmd_treatments(args) -> int:
+    if args.headline and (args.headline_layout is None or args.headline_n is None):
+        raise InputError("treatments: --headline needs --headline-layout and --headline-n")
+    check_inputs(args.summary, what="the treatments summary (.nc)")
+    check_output(args.figure, (".png",), "--figure")
+    check_output(args.table, (".csv",), "--table")
     from .figures.treatments import work_precision_figure
-    from .io import read_netcdf, write_csv, write_text
+    from .io import write_csv, write_text
     from .studies.treatments import case_measures, headline_report
 
-    if args.headline and (args.headline_layout is None or args.headline_n is None):
-        raise _study_error("treatments: --headline needs --headline-layout and --headline-n")
-    measures = case_measures(read_netcdf(args.summary))
+    measures = case_measures(read_dataset(args.summary, "a summary (.nc)"))
     write_csv(measures, args.table)
     work_precision_figure(measures, args.figure, layouts=args.layouts)
     if args.headline:

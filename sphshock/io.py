@@ -44,8 +44,11 @@ def code_version() -> str:
     return f"{__version__}+g{commit.stdout.strip()}{'.dirty' if dirty.stdout.strip() else ''}"
 
 
+TMP_MARK = ".tmp-"
+
+
 @contextlib.contextmanager
-def atomic_output(path: str | Path, suffix: str = ".tmp"):
+def atomic_output(path: str | Path, suffix: str = ""):
     """Yield a temporary path beside `path`; rename it onto `path` only on success.
 
     A reader (or a rerun of the workflow) never sees a half-written file: the
@@ -54,7 +57,8 @@ def atomic_output(path: str | Path, suffix: str = ".tmp"):
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    # hidden and marked: ".NAME.tmp-XXXXXXXX.SUFFIX" (ignored by git, never a result)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}{TMP_MARK}", suffix=suffix, dir=path.parent)
     os.close(fd)
     try:
         yield tmp

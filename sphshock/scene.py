@@ -21,6 +21,8 @@ from typing import Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from .checks import InputError
+
 SCENE_DIR = resources.files("sphshock") / "scenes"
 
 # The on/off/auto words. PyYAML reads a bare `on`/`off` as a boolean (YAML 1.1),
@@ -33,12 +35,13 @@ MASS_FLUX_FORMS = ("paper", "volume", "delta")
 LATTICE_TOL = 1e-6
 
 
-class SceneError(ValueError):
+class SceneError(InputError):
     """A scene (or an override of it) that cannot be run, with the reasons."""
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # unknown keys, and infinite or NaN numbers (t_end = .inf, u = .nan), are refused
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Material(_Strict):
@@ -274,6 +277,14 @@ def _read_yaml(path, source: str) -> dict:
         )
     except yaml.YAMLError as err:
         raise SceneError(f"scene {source!r}: not valid YAML: {err}".replace("\n", " ")) from None
+    except UnicodeDecodeError:
+        raise SceneError(
+            f"scene {source!r}: not a text file (not UTF-8); give a YAML scene file"
+        ) from None
+    except IsADirectoryError:
+        raise SceneError(f"scene {source!r}: is a directory; give a YAML scene file") from None
+    except OSError as err:
+        raise SceneError(f"scene {source!r}: cannot be read ({err.strerror})") from None
     if not isinstance(data, dict):
         raise SceneError(
             f"scene {source!r}: the file must hold a mapping (name:, materials:, layers:, ...)"

@@ -21,6 +21,7 @@ LAYERS = {
     "sphshock.eos": 0,
     "sphshock.io": 0,
     "sphshock.sources": 0,
+    "sphshock.checks": 0,
     "sphshock.exact": 1,
     "sphshock.sph": 2,
     "sphshock.analysis": 3,
@@ -102,6 +103,21 @@ def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
         monkeypatch.setattr(Path, "read_text", lambda self, *a, _t=text + line, **k: _t)
         targets = [t for _, t in package_imports(fake)]
         assert any(layer(t) > layer("sphshock.sph.solver") for t in targets), line
+
+
+def test_only_the_verb_handlers_of_the_cli_import_lazily():
+    """sources.verb_files reads the module-level imports of cli.py and those inside the
+    verb's handler cmd_<verb>; an import inside any other function of cli.py would be
+    missed by every digest."""
+    tree = ast.parse((PACKAGE / "cli.py").read_text())
+    hidden = [
+        f"{node.name} (line {inner.lineno})"
+        for node in ast.walk(tree)
+        if isinstance(node, ast.FunctionDef) and not node.name.startswith("cmd_")
+        for inner in ast.walk(node)
+        if isinstance(inner, (ast.Import, ast.ImportFrom))
+    ]
+    assert not hidden, hidden
 
 
 def test_a_run_does_not_load_analysis_studies_or_figures():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from sphshock.checks import InputError
 from sphshock.scene import Scene, load_scene
 
 DEFAULT_MIN_DENSITY_FRACTION = 1e-6
@@ -10,7 +11,7 @@ ZERO_STRENGTH = 1e-12
 EPS = 2.220446049250313e-16
 
 
-class CavitationError(ValueError):
+class CavitationError(InputError):
     """The Riemann problem has no physical solution: a material would be torn apart.
 
     `left` and `right` are the two states of the Riemann problem that cavitates (None where

@@ -11,10 +11,12 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from sphshock.checks import InputError
+
 SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
 
 
-class StudyError(ValueError):
+class StudyError(InputError):
     """A config that cannot be expanded into runnable cases, with the reasons."""
 
 
@@ -43,7 +45,10 @@ def validated(config: dict) -> dict:
     error = jsonschema.exceptions.best_match(cls(schema).iter_errors(config))
     if error is not None:
         where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
-        raise StudyError(f"{where}: {error.message}")
+        message = error.message
+        if error.validator == "additionalProperties" and "properties" in error.schema:
+            message += f"; the keys allowed here: {', '.join(error.schema['properties'])}"
+        raise StudyError(f"{where}: {message}")
     return config
 
 
@@ -56,4 +61,7 @@ def load_config(path: str | Path) -> dict:
         raise StudyError(f"{path}: cannot read the config: {err}".replace("\n", " ")) from None
     if not isinstance(data, dict):
         raise StudyError(f"{path}: a config holds a mapping (t_end:, layouts:, grids:, ...)")
-    return validated(data)
+    try:
+        return validated(data)
+    except StudyError as err:
+        raise StudyError(f"{path}: {err}") from None

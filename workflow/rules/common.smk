@@ -4,11 +4,16 @@
 # package files its `sphshock <verb>` runs (sphshock.sources reads their imports, in the
 # installed package the jobs run), and each case the digest of its own base scene.
 
-from snakemake.utils import validate
+from snakemake.exceptions import WorkflowError
 
-from sphshock.studies.config import SCHEMA_PATH
+from sphshock.studies.config import StudyError, validated
 
-validate(config, str(SCHEMA_PATH))
+# the package's schema (sphshock/studies/config.schema.yaml), its defaults filled in; a bad
+# key is one line naming it and the keys allowed there
+try:
+    config.update(validated(config))
+except StudyError as err:
+    raise WorkflowError(f"config: {err}")
 
 
 envvars:
@@ -20,11 +25,8 @@ import re
 import shlex
 import sys
 
-from snakemake.exceptions import WorkflowError
-
 from sphshock.scene import MASS_FLUX_FORMS
 from sphshock.sources import code_digest
-from sphshock.studies.config import StudyError
 from sphshock.studies.grid import (
     BENCHMARK_DIR,
     LOG_DIR,
@@ -69,7 +71,7 @@ def case_of(wildcards):
     try:
         return STUDY.case_from_wildcards(wildcards)
     except StudyError as err:
-        raise WorkflowError(str(err))
+        raise WorkflowError(f"config: {err}")
 
 
 def study_layouts(study=None):
