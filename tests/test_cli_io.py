@@ -124,3 +124,64 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         io.write_netcdf(ds, out)
     assert list(tmp_path.iterdir()) == []
+
+
+# --- the commands a user runs by hand ---------------------------------------------------------
+
+
+def test_plan_prints_effects_time_step_waves_and_cost(capsys):
+    assert main(["plan", "zisis2013", "--set", "n_per_length=100"]) == 0
+    out = capsys.readouterr().out
+    for words in (
+        "effects:",
+        "variable_h",
+        "time step: dt = 0.0001",
+        "CFL limit (20)",
+        "outputs at t = 0, 0.1, 0.2, 0.35",
+        "predicted waves and plateaus at t = 0.1",
+        "estimated cost: 110 particles x 3500 steps",
+    ):
+        assert words in out, words
+
+
+def test_exact_prints_the_plateau_table_and_writes_the_profile(tmp_path, capsys):
+    out = tmp_path / "e.nc"
+    assert main(["exact", "zisis2013", "--time", "0.1", "--out", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "chained Riemann problems" in table and "1.640388" in table  # rho* of the impact
+    with xr.open_dataset(out) as ds:
+        assert {"rho", "u", "p"} <= set(ds.data_vars)
+        assert float(ds["rho"].max()) == pytest.approx(1.640388, rel=1e-6)
+
+
+def test_errors_prints_and_writes_the_table_of_a_run(tmp_path, capsys):
+    run_path, table_path = tmp_path / "z.nc", tmp_path / "errors.csv"
+    assert main(["run", "zisis2013", "--out", str(run_path), "--quiet", *SHORT]) == 0
+    capsys.readouterr()
+    assert main(["errors", str(run_path), "--out", str(table_path)]) == 0
+    out = capsys.readouterr().out
+    assert "plateau errors relative, margin 4 h" in out and "rho mean" in out
+    rows = table_path.read_text().splitlines()
+    assert rows[0].startswith("time,") and len(rows) > 3
+
+
+def test_check_runs_judges_and_draws(tmp_path, capsys):
+    code = main(
+        [
+            "check",
+            "zisis2013",
+            "--set",
+            "n_per_length=100",
+            "--set",
+            "t_end=0.1",
+            "--set",
+            "output_times=[0.1]",
+            "--out-dir",
+            str(tmp_path),
+        ]
+    )
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "zisis2013 (n_per_length = 100, completed)" in out and "rho mean" in out
+    for suffix in (".nc", ".csv", ".png"):
+        assert (tmp_path / f"zisis2013{suffix}").stat().st_size > 1000, suffix

@@ -216,3 +216,47 @@ def test_paper_first_plateau_at_t_0_1(paper_runs):
         print(f"alpha_rho = {alpha}: rho {errors['rho']:+.3%}, p {errors['p']:+.3%}")
         for name, (low, high) in windows.items():
             assert low <= errors[name] <= high, (alpha, name, errors[name])
+
+
+CHILD = """
+import json
+from sphshock.scene import load_scene
+from sphshock.sph import kernels
+from sphshock.sph.solver import run
+scene = load_scene("zisis2013", {"n_per_length": 50, "t_end": 0.01, "output_times": []})
+result = run(scene, progress=False)
+print(json.dumps({"misses": sum(kernels.advance._cache_misses.values()),
+                  "hits": sum(kernels.advance._cache_hits.values()),
+                  "x": result.states[-1]["x"].tolist()}))
+"""
+
+
+@pytest.mark.slow
+def test_two_cold_processes_compile_once_and_agree(tmp_path):
+    """Two processes started at once on an empty Numba cache: the file lock of
+    `solver.warm_up` makes one compile the kernel and the other load what it wrote
+    (Numba's own counters: one cache miss, one hit), with identical results."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", CHILD],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(2)
+    ]
+    results = []
+    for proc in procs:
+        out, err = proc.communicate(timeout=300)
+        assert proc.returncode == 0, err
+        results.append(json.loads(out))
+    assert sorted(r["misses"] for r in results) == [0, 1], results
+    assert sorted(r["hits"] for r in results) == [0, 1], results
+    assert results[0]["x"] == results[1]["x"]

@@ -421,24 +421,39 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
     assert counts["summarize_layout"] == counts["case_table_layout"] == 1
 
 
-def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
+def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep, tmp_path):
+    """A case killed (SIGKILL) while it writes its file: the test hook (tests/hooks) stops
+    `sphshock run` right after the temporary file is written, before the rename. No .nc
+    is left at the case's path, what is left cannot be taken for it, and a rerun makes the
+    case again and completes it."""
     work, _ = sweep
-    # a case outside the grid, large enough to be killed mid-way
     target = (
-        "results/runs/layout~sandwich/n_per_length~6000/Ca_ratio~0.25/impedance_ratio~1.0/"
-        "mass_flux_form~paper/alpha_rho~0.4.nc"
+        "results/runs/layout~stack/n_per_length~100/Ca_ratio~0.25/impedance_ratio~1.0/"
+        "mass_flux_form~paper/alpha_rho~0.0.nc"
     )
+    (work / target).unlink()
+    mark = tmp_path / "written"
+    env = env_with(work.parent / "src")
+    hooked = {
+        **env,
+        "PYTHONPATH": os.pathsep.join([env["PYTHONPATH"], str(Path(__file__).parent / "hooks")]),
+        "SPHSHOCK_TEST_WRITE_HOOK": "pause",
+        "SPHSHOCK_TEST_WRITE_MARK": str(mark),
+    }
     proc = subprocess.Popen(
         SNAKEMAKE + [target, "-j1", *TEST_CONFIG],
         cwd=work,
-        env=env_with(work.parent / "src"),
+        env=hooked,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
     )
     try:
         pid = _wait_for_run(proc, target)
-        time.sleep(1.0)  # let it integrate for a while
+        deadline = time.monotonic() + 120
+        while not mark.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert mark.exists(), "the run never reached its write"
         os.kill(pid, signal.SIGKILL)
         output, _ = proc.communicate(timeout=60)
     finally:
@@ -447,11 +462,17 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep):
             proc.wait()
     assert proc.returncode != 0, output[-3000:]
     assert not (work / target).exists()
-    assert not [p for p in (work / target).parent.glob("*.nc") if "n_per_length~6000" in str(p)]
-    # a rerun schedules the case again (no partial file mistaken for a result)
-    _, output = snakemake(work, target, "-n", *TEST_CONFIG, env=env_with(work.parent / "src"))
+    left = sorted(p.name for p in (work / target).parent.iterdir() if "alpha_rho~0.0" in p.name)
+    # only the hidden temporary file, and the writer's lock (SIGKILL cannot clean up)
+    assert left == [".alpha_rho~0.0.nc.lock", Path(mark.read_text()).name], left
+    assert left[1].startswith(".alpha_rho~0.0.nc.tmp-")
+    # a rerun schedules the case again (nothing mistaken for a result) and completes it
+    _, output = snakemake(work, target, "-n", *TEST_CONFIG, env=env)
     assert job_counts(output) == {"simulate": 1, "total": 1}
     assert "Missing output files" in output
+    snakemake(work, target, "-j1", *TEST_CONFIG, env=env)
+    with xr.open_dataset(work / target, engine="netcdf4") as ds:
+        assert ds.attrs["status"] == "completed"
 
 
 def _wait_for_run(proc: subprocess.Popen, target: str, timeout: float = 60.0) -> int:
