@@ -1,7 +1,8 @@
 """Mutation score of the test suite over the kernels, the exact Riemann solver and the error
 measures (cosmic-ray), written to benchmarks/results/mutation/.
 
-    python scripts/mutation_score.py                    # every mutant (hours on 2 cores)
+    pip install cosmic-ray==8.9.0                       # not part of requirements.txt
+    python scripts/mutation_score.py                    # every mutant (days on 2 cores)
     python scripts/mutation_score.py --sample 40        # a random sample per module
 
 cosmic-ray mutates files in place, so the run works in a fresh clone of HEAD (never in
@@ -87,22 +88,39 @@ def results(session: Path) -> list[dict]:
 
 
 def report(name: str, total: int, rows: list[dict], seconds: float) -> tuple[str, dict]:
-    tried = [r for r in rows if r["worker_outcome"] in ("normal", "timeout")]
-    survivors = [r for r in tried if r["test_outcome"] == "survived"]
+    # cosmic-ray's outcomes are upper case (NORMAL, TIMEOUT; KILLED, SURVIVED, INCOMPETENT);
+    # a timeout counts as killed
+    tried = [r for r in rows if str(r["worker_outcome"]).lower() in ("normal", "timeout")]
+    survivors = [
+        r
+        for r in tried
+        if str(r["test_outcome"]).lower() == "survived"
+        and str(r["worker_outcome"]).lower() != "timeout"
+    ]
     killed = len(tried) - len(survivors)
     score = killed / len(tried) if tried else math.nan
     stderr = math.sqrt(score * (1 - score) / len(tried)) if tried and len(tried) < total else 0.0
-    summary = {"module": name, "mutants": total, "tried": len(tried), "killed": killed,
-               "survived": len(survivors), "score": score, "score_stderr": stderr,
-               "seconds": seconds}
+    summary = {
+        "module": name,
+        "mutants": total,
+        "tried": len(tried),
+        "killed": killed,
+        "survived": len(survivors),
+        "score": score,
+        "score_stderr": stderr,
+        "seconds": seconds,
+    }
     lines = [
         f"{name}: {killed} of {len(tried)} mutants killed ({100 * score:.1f} % +- "
         f"{100 * stderr:.1f}), of {total} in the module; {seconds:.0f} s",
         "",
     ]
     for r in sorted(survivors, key=lambda r: r["line"]):
-        lines += [f"survived: line {r['line'] + 1} in {r['function']} ({r['operator']})",
-                  r["diff"] or "", ""]
+        lines += [
+            f"survived: line {r['line'] + 1} in {r['function']} ({r['operator']})",
+            r["diff"] or "",
+            "",
+        ]
     return "\n".join(lines), summary
 
 
