@@ -35,7 +35,7 @@ MODULES = {
         "sphshock/exact/riemann.py",
         "tests/test_exact.py",
         "paper_impact or star_state or mirror or identical or rarefaction or tensile "
-        "or cavitation_raises",
+        "or cavitation_raises or sample_gives",
         True,
     ),
     "exact.kernels": (
@@ -68,7 +68,15 @@ def config(source: str, tests: str, keyword: str, timeout: float) -> str:
 def sample(session: Path, count: int, seed: int) -> int:
     """Keep `count` random mutants of a session (all if fewer); return how many there were."""
     with sqlite3.connect(session) as db:
-        jobs = [row[0] for row in db.execute("SELECT job_id FROM work_items")]
+        # ordered by where and how they mutate (job ids are random), so that a seed always
+        # picks the same mutants of the same source
+        jobs = [
+            row[0]
+            for row in db.execute(
+                "SELECT job_id FROM mutation_specs ORDER BY start_pos_row, start_pos_col, "
+                "operator_name, occurrence"
+            )
+        ]
         if count and count < len(jobs):
             drop = set(jobs) - set(random.Random(seed).sample(jobs, count))
             db.executemany("DELETE FROM mutation_specs WHERE job_id = ?", [(j,) for j in drop])

@@ -205,6 +205,44 @@ def test_identical_states_give_no_waves(rho0, Ca, ratio, u):
     xi = np.linspace(-3 * K.c - abs(u), 3 * K.c + abs(u), 101)
     s = sol.sample(xi)
     assert np.allclose(s["rho"], K.rho, rtol=1e-14) and np.allclose(s["u"], u, atol=1e-14)
+    # a wave of no strength still travels at the sound speed, u - c and u + c
+    for wave, speed in ((sol.left_wave, u - K.c), (sol.right_wave, u + K.c)):
+        assert (wave.head, wave.tail, wave.speed) == pytest.approx((speed,) * 3, rel=1e-14)
+
+
+def test_sample_gives_every_region_of_a_two_material_solution():
+    """A compressed block at rest (material a) against a lighter, softer one (b): a
+    rarefaction into a, a shock into b. Sampled across the whole xi line, each region has
+    its state: a, the fan u = xi + c_a with rho = rho_a exp((u_a - u)/c_a), a's star density,
+    b's star density, b; p from each side's own EoS."""
+    a = MaterialState.at_pressure(1.0, 1.0, 0.5, 0.0)
+    b = MaterialState(0.5, 0.25, 0.5, 0.0)
+    sol = riemann(a, b)
+    fan, shock = sol.left_wave, sol.right_wave
+    assert fan.kind == "rarefaction" and shock.kind == "shock"
+    assert sol.rho_star_left != pytest.approx(sol.rho_star_right, rel=1e-3)
+    regions = {
+        "a": np.linspace(fan.slowest - 1.0, fan.slowest, 7)[:-1],
+        "fan": np.linspace(fan.slowest, fan.fastest, 9)[1:-1],
+        "a star": np.linspace(fan.fastest, sol.u_star, 7)[1:-1],
+        "b star": np.linspace(sol.u_star, shock.speed, 7)[1:-1],
+        "b": np.linspace(shock.speed, shock.speed + 1.0, 7)[1:],
+    }
+    expected = {
+        "a": lambda xi: (a.rho, a.u, -1),
+        "fan": lambda xi: (a.rho * np.exp((a.u - (xi + a.c)) / a.c), xi + a.c, -1),
+        "a star": lambda xi: (sol.rho_star_left, sol.u_star, -1),
+        "b star": lambda xi: (sol.rho_star_right, sol.u_star, 1),
+        "b": lambda xi: (b.rho, b.u, 1),
+    }
+    for name, xi in regions.items():
+        s = sol.sample(xi)
+        rho, u, side = expected[name](xi)
+        K = a if side < 0 else b
+        assert np.allclose(s["rho"], rho, rtol=1e-13, atol=0), name
+        assert np.allclose(s["u"], u, rtol=1e-13, atol=1e-15), name
+        assert np.all(s["side"] == side), name
+        assert np.allclose(s["p"], (s["rho"] - K.rho0) / K.Ca, rtol=1e-13, atol=1e-15), name
 
 
 def test_rarefaction_against_closed_form():
