@@ -241,6 +241,18 @@ def test_particle_layers_and_bad_inputs(clean):
         error_table(bad)
     with pytest.raises(ValueError, match="not an output time"):
         error_table(ds, times=[0.15])
+    # a run with fewer particles than the scene's layers hold cannot be split into them
+    with pytest.raises(ValueError, match="particles but the scene's layers hold"):
+        particle_layers(ds.isel(particle=slice(0, -1)), scene)
+
+
+def test_rows_without_an_integer_measure_hold_minus_one(clean):
+    """Integer columns are -1 where a row has no such value (no layer for the whole
+    profile; headline only for plateaus), the fill value readers test for."""
+    _, table = clean
+    kind = table["kind"].values
+    assert set(table["headline"].values[kind != "plateau"]) == {-1}
+    assert set(table["layer"].values[kind == "profile"]) == {-1}
 
 
 def test_write_error_table_nc_and_csv(clean, tmp_path):
