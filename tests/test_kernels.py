@@ -290,3 +290,42 @@ def test_numba_equals_all_pairs_at_kappa_4_on_run_states(
         assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, label
         assert np.abs(du - ref_du).max() <= 1e-12 * scale_u, label
         assert np.allclose(omega_numba, ref_omega, rtol=1e-12, atol=0), label
+
+
+def test_switch_flags_take_exactly_the_named_switches():
+    on = dict.fromkeys(kernels.SWITCHES, True)
+    assert kernels.switch_flags(on) == (kernels.ON,) * len(kernels.SWITCHES)
+    flags = kernels.switch_flags({**on, "viscosity": False})
+    assert flags[kernels.SWITCHES.index("viscosity")] == kernels.OFF
+    for wrong in ({k: v for k, v in on.items() if k != "viscosity"}, {**on, "viscosty": True}):
+        with pytest.raises(ValueError, match="give exactly"):
+            kernels.switch_flags(wrong)
+
+
+@pytest.mark.parametrize(
+    "quantity, index, value, status",
+    [
+        ("x", 3, np.nan, kernels.STATUS_NONFINITE),
+        ("x", 3, np.inf, kernels.STATUS_NONFINITE),
+        ("u", 0, -np.inf, kernels.STATUS_NONFINITE),
+        ("rho", 5, np.inf, kernels.STATUS_NONFINITE),
+        ("h", 7, np.nan, kernels.STATUS_NONFINITE),
+        ("rho", 2, 0.0, kernels.STATUS_RHO),
+        ("rho", 2, -1e-3, kernels.STATUS_RHO),
+        ("h", 9, 0.0, kernels.STATUS_H),
+        ("x", 4, 0.3, kernels.STATUS_ORDER),  # x[4] = x[3]: order lost
+    ],
+)
+def test_the_stability_guard_names_the_first_bad_particle(quantity, index, value, status):
+    """state_is_valid (the fast check of every step) and check_particle (which particle,
+    and why) agree on each criterion; a sound state passes both."""
+    n = 10
+    state = {"x": np.arange(n) / 10.0, "rho": np.ones(n), "u": np.zeros(n), "h": np.full(n, 0.1)}
+    args = lambda s: (s["x"], s["rho"], s["u"], s["h"])  # noqa: E731
+    assert kernels.state_is_valid(*args(state))
+    assert all(kernels.check_particle(*args(state), i) == kernels.STATUS_OK for i in range(n))
+    state[quantity][index] = value
+    assert not kernels.state_is_valid(*args(state))
+    codes = [kernels.check_particle(*args(state), i) for i in range(n)]
+    first = next(i for i, c in enumerate(codes) if c != kernels.STATUS_OK)
+    assert (first, codes[first]) == (index, status)
