@@ -11,14 +11,12 @@ more; `sphshock.sources` reads those imports to give each verb the digest of its
 
 from __future__ import annotations
 
-import argparse
 import json
 import signal
 import sys
 import warnings
 from pathlib import Path
 
-from . import __version__
 from .checks import (
     InputError,
     check_inputs,
@@ -28,260 +26,8 @@ from .checks import (
     read_run,
     sole_writer,
 )
+from .cli_parser import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_UNSTABLE, build_parser
 from .scene import builtin_scenes, load_scene
-
-EXIT_INTERNAL = 1
-EXIT_BAD_INPUT = 2
-EXIT_UNSTABLE = 3
-DEFAULT_MARGIN_H = 4.0
-FIGURES = (
-    "errors-vs-alpha-rho",
-    "errors-vs-resolution",
-    "cost-vs-resolution",
-    "stability-map",
-    "momentum-drift",
-    "paper-profiles",
-)
-
-
-class _Parser(argparse.ArgumentParser):
-    """A usage error is one line (the verb and what is wrong) and exit status 2."""
-
-    def error(self, message):
-        self.exit(EXIT_BAD_INPUT, f"error: {self.prog}: {message} (see {self.prog} --help)\n")
-
-
-class _Formatter(argparse.HelpFormatter):
-    """--help shows each option's default, where it has one."""
-
-    def _get_help_string(self, action):
-        text = action.help or ""
-        if action.default not in (None, False, argparse.SUPPRESS) and "%(default)" not in text:
-            text += " (default: %(default)s)"
-        return text
-
-
-def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
-    if many:
-        parser.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
-    else:
-        parser.add_argument(
-            "scene", help="a built-in scene name (`sphshock scenes`) or a YAML path"
-        )
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scene field, e.g. --set n_per_length=1600 "
-        "--set numerics.alpha_rho=0.1 (repeatable)",
-    )
-
-
-def _margin_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--margin-h",
-        type=float,
-        default=DEFAULT_MARGIN_H,
-        help="plateau margin in smoothing lengths",
-    )
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
-        prog="sphshock", description=__doc__.splitlines()[0], formatter_class=_Formatter
-    )
-    parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
-    parser.add_argument(
-        "--debug", action="store_true", help="show the traceback of an error, not one line"
-    )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
-
-    def verb(name, help_text):
-        return sub.add_parser(
-            name, help=help_text, description=help_text, formatter_class=_Formatter
-        )
-
-    # --- one case -----------------------------------------------------------------------
-    p = verb("run", "run one scene and write its netCDF output")
-    _scene_arguments(p)
-    p.add_argument("--out", required=True, type=Path, help="output netCDF path (.nc)")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
-    p.add_argument(
-        "--accept-unstable",
-        action="store_true",
-        help="exit 0 when the run becomes unstable (the file records the failure); "
-        f"otherwise such a run exits with status {EXIT_UNSTABLE}",
-    )
-    p = verb(
-        "check",
-        "run scenes and judge them against the exact solution: error tables and profile figures",
-    )
-    _scene_arguments(p, many=True)
-    p.add_argument(
-        "--out-dir",
-        type=Path,
-        default=Path("results/check"),
-        help="where the runs, tables (.csv) and figures (.png) go",
-    )
-    verb("scenes", "list the built-in scenes")
-    p = verb("plan", "print the effects plan, time step and cost of a scene")
-    _scene_arguments(p)
-    p = verb("exact", "print the exact plateau table of a scene at a time")
-    _scene_arguments(p)
-    p.add_argument("--time", type=float, required=True, help="time of the solution")
-    p.add_argument("--out", type=Path, help="also write the exact profile as netCDF")
-    p = verb("errors", "plateau errors of a run against the exact solution")
-    p.add_argument("run", type=Path, help="a run's netCDF file")
-    p.add_argument("--out", type=Path, help="write the table (.nc or .csv)")
-    _margin_argument(p)
-
-    # --- the workflow's steps -------------------------------------------------------------
-    p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
-    p.add_argument("config", type=Path, help="a workflow config, e.g. config/config.yaml")
-    p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
-    p = verb(
-        "warm-kernels",
-        "compile the SPH kernels of the usual effect combinations once, before parallel jobs start",
-    )
-    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
-    p = verb(
-        "warm-exact",
-        "compile the Numba kernels of the exact solutions once, before parallel summaries start",
-    )
-    p.add_argument("--out", type=Path, help="write a flag file (JSON, no timings)")
-    p = verb("summarize", "gather a study's runs, benchmarks and error tables into one dataset")
-    p.add_argument(
-        "inputs",
-        type=Path,
-        nargs="+",
-        help="a case table (results/cases.tsv), or with --merge summary files (.nc) "
-        "of disjoint sets of cases",
-    )
-    p.add_argument("--out", type=Path, required=True, help="summary netCDF path (.nc)")
-    p.add_argument("--csv", type=Path, help="also write the tidy table as CSV")
-    p.add_argument("--layout", help="only the cases of this layout")
-    _margin_argument(p)
-    p.add_argument(
-        "--reference-cells",
-        type=int,
-        help="cells of the Godunov reference for the paper's case where the chained "
-        "exact solution does not reach (default: the exact solution's own)",
-    )
-    p.add_argument(
-        "--merge",
-        action="store_true",
-        help="merge summaries (and the CSVs beside them) instead of building one",
-    )
-    p = verb(
-        "compare",
-        "compare two summaries in everything but costs and provenance; exit 1 when they differ",
-    )
-    p.add_argument("first", type=Path, help="a summary (.nc)")
-    p.add_argument("second", type=Path, help="another summary (.nc)")
-    p = verb("figure", "draw one figure of a parameter study")
-    p.add_argument("name", choices=FIGURES, help="which figure")
-    p.add_argument(
-        "inputs",
-        type=Path,
-        nargs="+",
-        help="the summary (.nc); the runs for momentum-drift; one run for paper-profiles",
-    )
-    p.add_argument("--out", type=Path, required=True, help="the figure (.png)")
-    p.add_argument("--layout", help="errors-vs-alpha-rho: the layout")
-    p.add_argument(
-        "--n-per-length", type=int, help="errors-vs-alpha-rho, stability-map: the resolution drawn"
-    )
-    p.add_argument(
-        "--measure",
-        action="append",
-        help="errors-vs-*: an error variable (repeatable; default: the usual ones)",
-    )
-    p.add_argument("--times", type=float, nargs="+", help="paper-profiles: the output times")
-    p = verb("accuracy", "the accuracy-cost study: its summary, figures and timing repeats")
-    steps = p.add_subparsers(dest="step", required=True, metavar="STEP")
-    s = steps.add_parser(
-        "summarize", help="runs -> accuracy_cost.nc and the text table", formatter_class=_Formatter
-    )
-    s.add_argument("cases", type=Path, help="the accuracy case table (tsv)")
-    s.add_argument("--effects", type=Path, help="the effect-run table (tsv)")
-    s.add_argument(
-        "--thresholds",
-        type=float,
-        nargs="+",
-        required=True,
-        help="error thresholds of the cheapest-setting table",
-    )
-    s.add_argument("--variable", required=True, choices=["rho", "u", "p"])
-    s.add_argument("--target", required=True, help="error measure of the cheapest settings")
-    s.add_argument(
-        "--fit-min-n",
-        type=float,
-        required=True,
-        help="fit convergence orders over n_per_length >= this",
-    )
-    s.add_argument(
-        "--cost",
-        required=True,
-        choices=["wall_seconds", "cpu_seconds", "job_wall_seconds"],
-        help="the time of the work-precision axis, fronts and cheapest settings",
-    )
-    _margin_argument(s)
-    s.add_argument("--reference-cells", type=int, help="as for `sphshock summarize`")
-    s.add_argument("--out", type=Path, required=True, help="accuracy_cost.nc")
-    s.add_argument("--text", type=Path, help="write the text table here too")
-    s.add_argument("--csv", type=Path, help="the tidy per-case, time and plateau table")
-    s = steps.add_parser(
-        "figures", help="the work-precision, cost and effect figures", formatter_class=_Formatter
-    )
-    s.add_argument("summary", type=Path, help="accuracy_cost.nc")
-    s.add_argument("--work-precision", type=Path, help="work-precision figure (.png)")
-    s.add_argument("--cost", type=Path, help="cost against resolution (.png)")
-    s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
-    s = steps.add_parser(
-        "table", help="print the text table of accuracy_cost.nc", formatter_class=_Formatter
-    )
-    s.add_argument("summary", type=Path)
-    s = steps.add_parser(
-        "keep-fastest",
-        help="of repeated runs keep the fastest (solver CPU)",
-        formatter_class=_Formatter,
-    )
-    s.add_argument("runs", type=Path, nargs="+")
-    s.add_argument("--out", type=Path, required=True)
-    p = verb(
-        "stability-map",
-        "classify a stability study's cases, read off the limiting density ratios, draw the map",
-    )
-    p.add_argument("summary", type=Path, help="the stability study's summary (.nc)")
-    p.add_argument(
-        "--measure", required=True, help="error variable of the summary judged against --threshold"
-    )
-    p.add_argument(
-        "--threshold",
-        type=float,
-        required=True,
-        help="largest worst-plateau error of a case counted accurate",
-    )
-    p.add_argument("--n-per-length", type=int, help="resolution of the map's main rows")
-    p.add_argument("--cases", type=Path, required=True, help="the classified cases (CSV)")
-    p.add_argument("--limits", type=Path, required=True, help="the limits (CSV)")
-    p.add_argument("--text", type=Path, required=True, help="the answer and the limits (text)")
-    p.add_argument("--figure", type=Path, required=True, help="the map (PNG)")
-    p = verb(
-        "treatments",
-        "compare the interface treatments of a study: measures per case, "
-        "work-precision figure, headline on the paper's benchmark",
-    )
-    p.add_argument("summary", type=Path, help="the treatments summary (.nc)")
-    p.add_argument("--figure", type=Path, required=True, help="work-precision figure (PNG)")
-    p.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
-    p.add_argument("--headline", type=Path, help="headline text file (paper's benchmark)")
-    p.add_argument("--headline-layout", help="layout of the headline (with --headline)")
-    p.add_argument("--headline-n", type=int, help="its n_per_length (with --headline)")
-    p.add_argument("--layouts", nargs="+", help="layouts in the order of the figure")
-    return parser
 
 
 def _terminate(signum, frame):
@@ -573,7 +319,8 @@ def cmd_accuracy(args) -> int:
         check_inputs(args.summary, what="accuracy_cost.nc")
     from .figures.accuracy import cost_figure, effects_figure, work_precision_figure
     from .io import write_csv, write_text
-    from .studies.accuracy_summary import build, keep_fastest, text_report
+    from .studies.accuracy_report import text_report
+    from .studies.accuracy_summary import build, keep_fastest
     from .studies.summary import read_case_table, write_summary
 
     if args.step == "keep-fastest":

@@ -15,7 +15,7 @@ from sphshock.analysis import work_precision
 from sphshock.cli import main as sphshock_main
 from sphshock.scene import load_scene
 from sphshock.studies import accuracy as ac
-from sphshock.studies import accuracy_summary
+from sphshock.studies import accuracy_report, accuracy_summary
 from sphshock.studies import grid as st
 from sphshock.studies.config import StudyError
 
@@ -156,7 +156,7 @@ def test_analysis_fits_fronts_and_cheapest_table():
     front = a["pareto"].sel(measure="plateau_mean")
     assert front.sel(alpha_rho=0.0).values.tolist() == [1, 1, 1, 0]
     assert front.sel(alpha_rho=0.4).values.tolist() == [0, 1, 1, 1]
-    text = accuracy_summary.text_report(accuracy_summary.finish(ds, "rho", "plateau_mean", 4.0))
+    text = accuracy_report.text_report(accuracy_summary.finish(ds, "rho", "plateau_mean", 4.0))
     line = next(row for row in text.splitlines() if row.startswith("A "))
     assert "n=100 a_rho=0: 0.01 s (0.009 s)" in line and "n=200 a_rho=0.4: 0.044 s" in line
     assert line.rstrip().endswith("not reached")
@@ -340,7 +340,7 @@ def test_text_report_names_the_unstable_effect(tiny_effect_records):
     eff = accuracy_summary.effects_dataset(tiny_effect_records)
     ds = accuracy_summary.add_analysis(synthetic_curves(), thresholds=[0.01], fit_min_n=0)
     ds = accuracy_summary.finish(xr.merge([ds, eff]), "rho", "plateau_mean", 4.0)
-    text = accuracy_summary.text_report(ds)
+    text = accuracy_report.text_report(ds)
     line = next(row for row in text.splitlines() if " viscosity " in row)
     assert "unstable at t =" in line and "particle order" in line
 

@@ -28,6 +28,7 @@ LAYERS = {
     "sphshock.studies": 4,
     "sphshock.figures": 5,
     "sphshock.cli": 6,
+    "sphshock.cli_parser": 6,
     "sphshock.__main__": 6,
 }
 
