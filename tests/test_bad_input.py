@@ -3,8 +3,11 @@ work, and nothing written; tracebacks only behind --debug. And the writes themse
 SIGTERM or SIGKILL during a write leaves no output a rerun would trust, and two commands
 writing one output at once are refused, not raced.
 
-Every case runs the real command (`python -m sphshock`) in a fresh directory. Run with
-`-s` to print the table of inputs, messages and exit codes.
+Each bad input runs the command's `main` in a fresh directory (in this process: 31
+interpreter starts would cost half a minute; `test_python_dash_m_and_scenes_listing` and
+the tests of the writes below run the real command).
+`SPHSHOCK_PRINT_TABLE=1 python -m pytest tests/test_bad_input.py -k one_line` prints the
+table of inputs, messages and exit codes.
 """
 
 import os
@@ -33,6 +36,19 @@ def sphshock(*args, cwd: Path, env: dict | None = None, timeout: float = 300):
         text=True,
         timeout=timeout,
     )
+
+
+def main_in(where: Path, argv: list[str], monkeypatch, capsys) -> tuple[int, str]:
+    """`sphshock argv` run in-process in directory `where`: (exit status, stderr)."""
+    from sphshock.cli import main
+
+    monkeypatch.chdir(where)
+    capsys.readouterr()
+    try:
+        code = main(argv)
+    except SystemExit as exit:  # usage errors exit from argparse
+        code = exit.code
+    return code, capsys.readouterr().err
 
 
 def files(where: Path) -> set[str]:
@@ -108,17 +124,23 @@ BAD_INPUTS = [
 
 
 @pytest.mark.parametrize("what, argv, words", BAD_INPUTS, ids=[c[0] for c in BAD_INPUTS])
-def test_bad_input_is_one_line_exit_2_and_nothing_written(inputs, tmp_path, what, argv, words):
+def test_bad_input_is_one_line_exit_2_and_nothing_written(
+    inputs, tmp_path, monkeypatch, capsys, what, argv, words
+):
     (inputs / "typo.yaml").write_text(
         (ROOT / "config" / "config.yaml").read_text().replace("alpha_rho:", "alpha_rhoo:", 1)
     )
     before = files(inputs)
-    proc = sphshock(*(a.replace("{in}", str(inputs)) for a in argv), cwd=tmp_path)
-    lines = proc.stderr.strip().splitlines()
-    print(f"\n| {what} | {proc.returncode} | {lines[0] if lines else ''} |")
-    assert proc.returncode == 2, proc.stderr
-    assert len(lines) == 1 and lines[0].startswith("error: "), proc.stderr
-    assert "Traceback" not in proc.stderr
+    code, err = main_in(
+        tmp_path, [a.replace("{in}", str(inputs)) for a in argv], monkeypatch, capsys
+    )
+    lines = err.strip().splitlines()
+    with capsys.disabled():
+        if os.environ.get("SPHSHOCK_PRINT_TABLE"):
+            print(f"\n| {what} | {code} | {lines[0] if lines else ''} |")
+    assert code == 2, err
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert "Traceback" not in err
     for word in words:
         assert word in lines[0], (word, lines[0])
     assert files(tmp_path) == set(), files(tmp_path)  # nothing written where it ran
