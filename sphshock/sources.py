@@ -39,17 +39,18 @@ def _package_of(name: str, path: Path) -> str:
     return name if path.name == "__init__.py" else name.rpartition(".")[0]
 
 
-def imported_modules(name: str, nodes=None) -> set[str]:
-    """The package's modules imported by module `name`, anywhere in it (or only within
-    the given AST `nodes`); ``from a import b`` counts ``a.b`` where that is a module."""
+def import_lines(name: str, nodes=None) -> list[tuple[int, str]]:
+    """(line, module) of each import of a package module by module `name`, anywhere in it
+    (or only within the given AST `nodes`); ``from a import b`` counts ``a.b`` where that
+    is a module."""
     path = module_file(name)
     if nodes is None:
         nodes = [ast.parse(path.read_text(), str(path))]
     package = _package_of(name, path)
-    found = set()
+    found = []
     for node in (n for top in nodes for n in ast.walk(top)):
         if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
+            found += [(node.lineno, alias.name) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 anchor = package.split(".")
@@ -57,9 +58,14 @@ def imported_modules(name: str, nodes=None) -> set[str]:
                 base = ".".join(anchor + ([node.module] if node.module else []))
             else:
                 base = node.module or ""
-            found.add(base)
-            found.update(f"{base}.{alias.name}" for alias in node.names)
-    return {m for m in found if module_file(m) is not None}
+            found.append((node.lineno, base))
+            found += [(node.lineno, f"{base}.{alias.name}") for alias in node.names]
+    return [(line, m) for line, m in found if module_file(m) is not None]
+
+
+def imported_modules(name: str, nodes=None) -> set[str]:
+    """The package's modules imported by module `name` (see `import_lines`)."""
+    return {module for _, module in import_lines(name, nodes)}
 
 
 def closure(modules, leaves=()) -> set[str]:

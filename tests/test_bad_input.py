@@ -190,6 +190,31 @@ def hooked(mode: str, mark: Path | None = None) -> dict:
     return env
 
 
+def paused_run(cwd: Path, mark: Path) -> subprocess.Popen:
+    """`sphshock run` started with the `pause` hook, returned once it has written its
+    temporary file (the hook has touched `mark`) and sleeps before the rename."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", "--quiet", *SHORT],
+        cwd=cwd,
+        env={**os.environ, **hooked("pause", mark)},
+    )
+    try:
+        wait_for_mark(mark, proc)
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    return proc
+
+
+def wait_for_mark(mark: Path, proc, timeout: float = 120.0) -> None:
+    """Wait until the write hook has touched `mark` (or `proc` ended, or time ran out)."""
+    deadline = time.monotonic() + timeout
+    while not mark.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    assert mark.exists(), "the run never reached its write"
+
+
 def test_sigterm_during_the_write_removes_the_temporary_file(tmp_path):
     """The hook sends SIGTERM right after the temporary file is written, before the rename:
     the command ends with 128 + 15 and leaves nothing (a writer straight onto --out, or one
@@ -207,16 +232,8 @@ def test_sigkill_during_the_write_leaves_only_a_marked_temporary_file(tmp_path):
     mark = tmp_path / "written"
     work = tmp_path / "work"
     work.mkdir()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", "--quiet", *SHORT],
-        cwd=work,
-        env={**os.environ, **hooked("pause", mark)},
-    )
+    proc = paused_run(work, mark)
     try:
-        deadline = time.monotonic() + 120
-        while not mark.exists() and time.monotonic() < deadline and proc.poll() is None:
-            time.sleep(0.05)
-        assert mark.exists(), "the run never reached its write"
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
     finally:
@@ -235,16 +252,8 @@ def test_sigkill_during_the_write_leaves_only_a_marked_temporary_file(tmp_path):
 
 def test_two_commands_writing_one_output_at_once_are_refused(tmp_path):
     mark = tmp_path / "written"
-    first = subprocess.Popen(
-        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", "--quiet", *SHORT],
-        cwd=tmp_path,
-        env={**os.environ, **hooked("pause", mark)},
-    )
+    first = paused_run(tmp_path, mark)
     try:
-        deadline = time.monotonic() + 120
-        while not mark.exists() and time.monotonic() < deadline and first.poll() is None:
-            time.sleep(0.05)
-        assert mark.exists()
         second = sphshock("run", "zisis2013", "--out", "a.nc", "--quiet", *SHORT, cwd=tmp_path)
         lines = second.stderr.strip().splitlines()
         assert second.returncode == 2 and len(lines) == 1, second.stderr

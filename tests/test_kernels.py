@@ -1,6 +1,7 @@
 """The Numba kernels against mathematics and against a plain all-pairs NumPy evaluation."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -63,6 +64,13 @@ def plan(variable_h=True, viscosity=True, mass_flux=True, form="paper"):
     )
 
 
+def reference_rates(x, u, rho, mass, rho0, Ca, numerics, effects, h):
+    """The all-pairs NumPy rates of a random state (`allpairs.state_rates`, as for runs)."""
+    state = {"x": x, "u": u, "rho": rho, "h": h}
+    particles = SimpleNamespace(mass=mass, rho0=rho0, Ca=Ca)
+    return allpairs.state_rates(state, particles, numerics, effects)
+
+
 @pytest.mark.parametrize(
     "switches",
     [(True, True, True), (True, False, False), (False, True, True), (False, False, True)],
@@ -74,22 +82,8 @@ def test_numba_rates_equal_all_pairs_numpy(switches):
     drho, du, omega = evaluate_rates(
         x, u, rho, mass, rho0, Ca, numerics, plan(*switches), h=None if switches[0] else h_fixed
     )
-    ref_drho, ref_du, ref_omega, _ = allpairs.rates(
-        x,
-        u,
-        rho,
-        mass,
-        rho0,
-        Ca,
-        eta=1.2,
-        kappa=4.0,
-        alpha_u=1.0,
-        beta=2.0,
-        alpha_rho=0.4,
-        variable_h=switches[0],
-        viscosity=switches[1],
-        mass_flux=switches[2],
-        h=h_fixed,
+    ref_drho, ref_du, ref_omega, _ = reference_rates(
+        x, u, rho, mass, rho0, Ca, numerics, plan(*switches), h_fixed
     )
     scale_rho, scale_u = np.abs(ref_drho).max(), np.abs(ref_du).max()
     assert np.abs(drho - ref_drho).max() <= 1e-12 * scale_rho, np.abs(drho - ref_drho).max()
@@ -116,37 +110,11 @@ def test_each_mass_flux_form_equals_all_pairs_numpy(form, variable_h):
         plan(variable_h, True, True, form),
         h=None if variable_h else h_fixed,
     )
-    ref_drho, ref_du, _, _ = allpairs.rates(
-        x,
-        u,
-        rho,
-        mass,
-        rho0,
-        Ca,
-        eta=1.2,
-        kappa=4.0,
-        alpha_u=1.0,
-        beta=2.0,
-        alpha_rho=0.7,
-        variable_h=variable_h,
-        h=h_fixed,
-        mass_flux_form=form,
+    ref_drho, ref_du, _, _ = reference_rates(
+        x, u, rho, mass, rho0, Ca, numerics, plan(variable_h, True, True, form), h_fixed
     )
-    without, _, _, _ = allpairs.rates(
-        x,
-        u,
-        rho,
-        mass,
-        rho0,
-        Ca,
-        eta=1.2,
-        kappa=4.0,
-        alpha_u=1.0,
-        beta=2.0,
-        alpha_rho=0.7,
-        variable_h=variable_h,
-        h=h_fixed,
-        mass_flux=False,
+    without, _, _, _ = reference_rates(
+        x, u, rho, mass, rho0, Ca, numerics, plan(variable_h, True, False, form), h_fixed
     )
     assert np.abs(ref_drho - without).max() > 1e-3 * np.abs(ref_drho).max()  # the term acts
     assert np.abs(drho - ref_drho).max() <= 1e-12 * np.abs(ref_drho).max()

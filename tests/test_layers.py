@@ -39,37 +39,20 @@ def module_name(path: Path) -> str:
 
 
 def layer(name: str) -> int:
-    """The layer of a module: that of its longest listed prefix (a subpackage's modules
-    share its layer)."""
-    while name not in LAYERS:
-        if "." not in name:
-            raise KeyError(name)
-        name = name.rpartition(".")[0]
-    return LAYERS[name]
+    """The layer of a module: its own, or that of its subpackage (a subpackage's modules
+    share its layer). The package itself is listed for its __init__ only: a new top-level
+    module must be given a layer here."""
+    prefix = name
+    while prefix not in LAYERS:
+        prefix = prefix.rpartition(".")[0]
+        if prefix in ("", "sphshock"):
+            raise KeyError(f"{name}: no layer; add the module to LAYERS")
+    return LAYERS[prefix]
 
 
 def package_imports(path: Path) -> list[tuple[int, str]]:
     """(line, module) of every import of a package module in a file, anywhere in it."""
-    name = module_name(path)
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    found = []
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.Import):
-            found += [(node.lineno, a.name) for a in node.names]
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                anchor = package.split(".")[: len(package.split(".")) - node.level + 1]
-                base = ".".join(anchor + ([node.module] if node.module else []))
-            else:
-                base = node.module or ""
-            found.append((node.lineno, base))
-            # `from sphshock.figures import summary` imports the module figures.summary
-            found += [
-                (node.lineno, f"{base}.{a.name}")
-                for a in node.names
-                if sources.module_file(f"{base}.{a.name}") is not None
-            ]
-    return [(line, m) for line, m in found if m == "sphshock" or m.startswith("sphshock.")]
+    return sources.import_lines(module_name(path))
 
 
 MODULES = sorted(PACKAGE.rglob("*.py"))

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from test_bad_input import wait_for_mark
 from test_study import expected_cases
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -450,10 +451,7 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep, tmp_path):
     )
     try:
         pid = _wait_for_run(proc, target)
-        deadline = time.monotonic() + 120
-        while not mark.exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert mark.exists(), "the run never reached its write"
+        wait_for_mark(mark, proc)
         os.kill(pid, signal.SIGKILL)
         output, _ = proc.communicate(timeout=60)
     finally:
