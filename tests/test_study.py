@@ -355,6 +355,22 @@ def test_summaries_of_parts_merge_to_the_whole(fake_cases):
     assert merged["rho_mean_rel_error"].attrs["long_name"] == "fake rho_mean_rel_error"
 
 
+def test_summary_differences_see_results_not_costs(fake_cases):
+    """`sphshock compare`: equal summaries differ nowhere; a cost differs harmlessly; a
+    result changed in its last digit is found."""
+    a, _ = sm.build_summary(fake_cases, error_table=fake_error_table, log=lambda s: None)
+    b = a.copy(deep=True)
+    assert sm.summary_differences(a, b)[0] == []
+    b["job_wall_seconds"] = b["job_wall_seconds"] * 2
+    problems, compared = sm.summary_differences(a, b)
+    assert problems == [] and "job_wall_seconds" not in compared and "completed" in compared
+    values = b["rho_mean_rel_error"].values
+    index = tuple(np.argwhere(np.isfinite(values))[0])
+    values[index] = np.nextafter(values[index], np.inf)
+    problems, _ = sm.summary_differences(a, b)
+    assert len(problems) == 1 and problems[0].startswith("rho_mean_rel_error: 1 values differ")
+
+
 def test_summary_without_error_module_keeps_cost_and_stability(fake_cases):
     # a run whose table cannot be computed (here: an error table that raises)
     def missing(ds, **kw):
