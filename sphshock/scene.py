@@ -55,8 +55,26 @@ class Layer(_Strict):
     u: float = Field(0.0, description="initial velocity")
 
 
+# The schemes (numerics.scheme): the paper's eqs. (13), (14), (22), (23), or the
+# impedance-weighted pair Riemann problems of docs/scheme.md.
+SCHEMES = ("paper", "riemann")
+# What a scheme takes when the scene does not say: numerics.alpha_rho, numerics.omega and
+# the time step (`None`: fixed, cfl 0.1 on the initial state; a number: adaptive cfl).
+SCHEME_DEFAULTS = {
+    "paper": {"alpha_rho": 0.4, "omega": "mass", "adaptive_cfl": None},
+    "riemann": {"alpha_rho": 1.0, "omega": "volume", "adaptive_cfl": 0.1},
+}
+DEFAULT_SCHEME = "paper"
+
+
 class Numerics(_Strict):
-    alpha_rho: float = Field(0.4, ge=0, description="mass-flux strength, eq. (23)")
+    scheme: Literal[SCHEMES] = DEFAULT_SCHEME
+    alpha_rho: float = Field(
+        None,
+        ge=0,
+        description="mass-flux strength, eq. (23), or the strength of the pressure-jump term "
+        "of `riemann` (default 0.4 for paper, 1 for riemann)",
+    )
     alpha_u: float = Field(1.0, ge=0, description="viscosity strength, eq. (22)")
     beta: float = Field(2.0, ge=0, description="signal-speed factor, eq. (21)")
     eta: float = Field(1.2, gt=0, description="smoothing-length factor, eq. (11)")
@@ -67,7 +85,30 @@ class Numerics(_Strict):
     energy_tolerance: float = Field(1e-3, ge=0, description="largest relative energy rise")
     # Omega of eq. (12) summed over masses / rho_i (the paper) or over volumes m_j/rho_j:
     # equal in a uniform material; `volume` keeps large density jumps stable (docs/stability.md).
-    omega: Literal["mass", "volume"] = "mass"
+    omega: Literal["mass", "volume"] = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _scheme_defaults(cls, data):
+        """alpha_rho and omega not given take the scheme's own (SCHEME_DEFAULTS)."""
+        if isinstance(data, dict):
+            scheme = data.get("scheme", DEFAULT_SCHEME)
+            defaults = SCHEME_DEFAULTS.get(scheme, SCHEME_DEFAULTS[DEFAULT_SCHEME])
+            data = {
+                **{k: defaults[k] for k in ("alpha_rho", "omega") if data.get(k) is None},
+                **{k: v for k, v in data.items() if v is not None or k in ("dt", "cfl")},
+            }
+        return data
+
+    @property
+    def adaptive_cfl(self) -> float | None:
+        """The CFL factor re-evaluated every step (numerics.cfl, or the scheme's default when
+        neither dt nor cfl is given), or None for a fixed step."""
+        if self.cfl is not None:
+            return self.cfl
+        if self.dt is not None:
+            return None
+        return SCHEME_DEFAULTS[self.scheme]["adaptive_cfl"]
 
     @model_validator(mode="after")
     def _one_time_step_rule(self):
@@ -186,7 +227,9 @@ class Scene(_Strict):
         return h0 / (c_max + self.impact_speed())
 
     def time_step(self) -> float:
-        """The dt the run uses: the fixed one, or cfl (default 0.1) times the limit (20)."""
+        """The first dt of the run: the fixed one, or cfl (default 0.1) times the limit (20)
+        on the initial state. A fixed step stays; an adaptive one (numerics.adaptive_cfl)
+        follows the state from here on."""
         if self.numerics.dt is not None:
             return self.numerics.dt
         cfl = self.numerics.cfl if self.numerics.cfl is not None else 0.1

@@ -75,6 +75,14 @@ def run_dataset(result: RunResult) -> xr.Dataset:
                 key = "mass" if name == "total_mass" else name
                 values = np.array([getattr(r, key) for r in records], dtype=float)
             data[name + suffix] = (dim, values, {"long_name": long_name, "units": "1"})
+    data["dt_step"] = (
+        "time_step",
+        result.dt_history,
+        {
+            "long_name": "length of each time step taken (fixed, or adaptive: eq. 20 each step)",
+            "units": "1",
+        },
+    )
     data["time_history"] = (
         "step",
         np.array([r.time for r in result.history], dtype=float),
@@ -91,6 +99,11 @@ def run_dataset(result: RunResult) -> xr.Dataset:
         "step": (
             "step",
             np.array([r.step for r in result.history], dtype=np.int64),
+            {"long_name": "time step number", "units": "1"},
+        ),
+        "time_step": (
+            "time_step",
+            np.arange(1, result.dt_history.size + 1, dtype=np.int64),
             {"long_name": "time step number", "units": "1"},
         ),
     }
@@ -128,6 +141,14 @@ def run_attributes(result: RunResult) -> dict:
         "material_names": ",".join(scene.material_names),
         "kernel": f"Gaussian, truncated at |x_ij| < kappa max(h_i, h_j), kappa = {num.kappa:g}",
         "dt": result.dt,
+        "time_step_rule": (
+            f"adaptive, cfl = {num.adaptive_cfl:g} (eq. 20 on each step's state)"
+            if num.adaptive_cfl
+            else "fixed"
+        ),
+        "dt_min": float(result.dt_history.min()) if result.dt_history.size else result.dt,
+        "dt_max": float(result.dt_history.max()) if result.dt_history.size else result.dt,
+        "scheme": num.scheme,
         "n_particles": result.particles.count,
         "n_steps": result.steps,
         "wall_seconds": result.wall_seconds,
@@ -138,7 +159,10 @@ def run_attributes(result: RunResult) -> dict:
         "ns_per_particle_step": (
             1e9 / result.particle_steps_per_second if result.particle_steps_per_second else 0.0
         ),
+        # failed: unstable or under-resolved (failure_status says which)
         "status": "completed" if result.completed else "failed",
+        "failure_status": failure.get("status", ""),
+        "failure_layer": failure.get("layer", -1),
         "completed": int(result.completed),
         "failure_message": failure.get("message", ""),
         "failure_time": failure.get("time", np.nan),

@@ -26,6 +26,7 @@ from sphshock.scene import Scene
 
 from . import kernels
 from .effects import EffectsPlan, plan_effects
+from .resolution import under_resolved
 
 # Diagnostics are sampled every this many steps (plus at every output time).
 DIAGNOSTICS_EVERY = 50
@@ -46,6 +47,7 @@ class Particles:
     material: np.ndarray  # index into scene.material_names
     rho0: np.ndarray
     Ca: np.ndarray
+    layer: np.ndarray  # index into scene.layers
 
     @property
     def count(self) -> int:
@@ -60,11 +62,12 @@ def make_particles(scene: Scene) -> Particles:
     """
     dx = 1.0 / scene.n_per_length
     names = scene.material_names
-    index, u, material = [], [], []
-    for layer, (i0, i1) in zip(scene.layers, scene.layer_index_ranges()):
+    index, u, material, layer_index = [], [], [], []
+    for k, (layer, (i0, i1)) in enumerate(zip(scene.layers, scene.layer_index_ranges())):
         index.append(np.arange(i0, i1))
         u.append(np.full(i1 - i0, layer.u))
         material.append(np.full(i1 - i0, names.index(layer.material), dtype=np.int32))
+        layer_index.append(np.full(i1 - i0, k, dtype=np.int64))
     index = np.concatenate(index)
     material = np.concatenate(material)
     rho0 = np.array([scene.materials[n].rho0 for n in names])[material]
@@ -77,6 +80,7 @@ def make_particles(scene: Scene) -> Particles:
         material=material,
         rho0=rho0,
         Ca=Ca,
+        layer=np.concatenate(layer_index),
     )
 
 
@@ -110,6 +114,7 @@ class RunResult:
     cpu_seconds: float = 0.0
     compile_seconds: float = 0.0
     peak_rss_mb: float = 0.0
+    dt_history: np.ndarray = field(default_factory=lambda: np.empty(0))  # every step's dt
     failure: dict | None = None  # None when the run completed
 
     @property
@@ -137,6 +142,8 @@ class _State:
         self.rho0 = particles.rho0
         self.inv_ca = 1.0 / particles.Ca
         self.sound = eos.sound_speed(particles.Ca)
+        self.impedance = particles.rho0 * self.sound  # Z = rho0 c, fixed per material
+        self.layer = particles.layer
         self.params = (num.eta, num.kappa, num.alpha_u, num.beta, num.alpha_rho)
         self.rho = particles.rho.copy()
         self.u = particles.u.copy()
@@ -145,6 +152,7 @@ class _State:
         self.drho = np.zeros(n)
         self.du = np.zeros(n)
         self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
+        self.dt_log = []  # the step lengths taken, one array per kernel call
 
     def allocate_pairs(self, capacity: int) -> None:
         self.pairs = kernels.new_pair_buffers(self.x.size, capacity)
@@ -164,13 +172,18 @@ class _State:
         }
 
 
-def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None):
+def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None, layer=None):
     """The Numba rates (D rho/Dt, Du/Dt) and Omega of one state, outside the time loop.
 
-    For tests and benchmarks; `h` is needed only when variable_h is off.
+    For tests and benchmarks; `h` is needed only when variable_h is off, `layer` (the layer
+    index of each particle) only by the riemann scheme: by default a new layer starts
+    wherever rho0 or Ca changes.
     """
     n = x.size
     h = np.array(h if h is not None else numerics.eta * mass / rho, dtype=float)
+    rho0, Ca = np.asarray(rho0, float), np.asarray(Ca, float)
+    if layer is None:
+        layer = np.concatenate([[0], np.cumsum((np.diff(rho0) != 0) | (np.diff(Ca) != 0))])
     work = kernels.new_work_arrays(n)
     drho, du = np.zeros(n), np.zeros(n)
     capacity = n * 16
@@ -182,9 +195,11 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
             np.asarray(rho, float),
             h,
             np.asarray(mass, float),
-            np.asarray(rho0, float),
-            1.0 / np.asarray(Ca, float),
-            eos.sound_speed(np.asarray(Ca, float)),
+            rho0,
+            1.0 / Ca,
+            eos.sound_speed(Ca),
+            rho0 * eos.sound_speed(Ca),
+            np.asarray(layer, np.int64),
             numerics.eta,
             numerics.kappa,
             numerics.alpha_u,
@@ -202,8 +217,15 @@ def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=Non
 
 
 def kernel_flags(plan: EffectsPlan, numerics) -> tuple:
-    """The kernels' compile-time switches: the plan's effects and numerics.omega."""
-    return kernels.switch_flags({**plan.switches(), "omega_volume": numerics.omega == "volume"})
+    """The kernels' compile-time switches: the plan's effects, numerics.omega and
+    numerics.scheme (with `riemann` the forms of the paper's mass flux do not apply)."""
+    riemann = numerics.scheme == "riemann"
+    switches = plan.switches()
+    if riemann:
+        switches.update(spacing_relaxation=False, delta_diffusion=False, mass_flux=plan.mass_flux)
+    return kernels.switch_flags(
+        {**switches, "omega_volume": numerics.omega == "volume", "riemann": riemann}
+    )
 
 
 def diagnostics(state: dict, particles: Particles, t: float, step: int) -> Diagnostics:
@@ -249,16 +271,24 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     t, step = 0.0, 0
     schedule = output_schedule(scene)
     eta = scene.numerics.eta
+    cfl = scene.numerics.adaptive_cfl
     for t_out in schedule:
-        n_seg = max(0, math.ceil((t_out - t) / dt_max - 1e-9))
+        # a fixed step: the segment to t_out in n_seg equal steps; an adaptive one: the
+        # kernel chooses each step and stops at t_out
+        n_seg = 0 if cfl else max(0, math.ceil((t_out - t) / dt_max - 1e-9))
         dt = (t_out - t) / n_seg if n_seg else 0.0
         done = 0
-        while done < n_seg:
-            chunk = min(DIAGNOSTICS_EVERY, n_seg - done)
-            steps_done, status, bad = _advance(state, dt, chunk, flags)
-            done += steps_done
+        while (t < t_out) if cfl else (done < n_seg):
+            if cfl:
+                steps_done, status, bad, t = _advance(
+                    state, 0.0, DIAGNOSTICS_EVERY, flags, t, t_out, cfl
+                )
+            else:
+                chunk = min(DIAGNOSTICS_EVERY, n_seg - done)
+                steps_done, status, bad, _ = _advance(state, dt, chunk, flags)
+                done += steps_done
+                t = t_out - (n_seg - done) * dt
             step += steps_done
-            t = t_out - (n_seg - done) * dt
             if status != kernels.STATUS_OK:
                 result.failure = _failure(status, bad, state, particles, scene, t, step)
                 break
@@ -267,19 +297,28 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
             result.history.append(sample)
             # the kernel checks each state before it takes a step from it; this checks the
             # state reached, so that no output (nor the last state, at t_end) goes unchecked
-            result.failure = _state_failure(
-                synced, particles, scene, t, step
-            ) or _conservation_failure(result.output_diagnostics[0], sample, scene)
+            result.failure = (
+                _state_failure(synced, particles, scene, t, step)
+                or _conservation_failure(result.output_diagnostics[0], sample, scene)
+                or under_resolved(synced, particles, scene, t, step)
+            )
             if result.failure:
                 break
             report(t, scene.t_end, step, time.perf_counter() - wall0)
         if result.failure:
+            if result.failure["status"] == "unstable":
+                # a crossing that follows a layer squeezed below the resolution is that
+                result.failure = (
+                    under_resolved(state.synchronised(plan, eta), particles, scene, t, step)
+                    or result.failure
+                )
             break
         t = t_out
         snapshot = state.synchronised(plan, eta)
         result.times.append(t_out)
         result.states.append(snapshot)
         result.output_diagnostics.append(diagnostics(snapshot, particles, t_out, step))
+    result.dt_history = np.concatenate(state.dt_log) if state.dt_log else np.empty(0)
     result.steps = step
     result.wall_seconds = time.perf_counter() - wall0
     result.cpu_seconds = time.process_time() - cpu0
@@ -287,11 +326,16 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     return result
 
 
-def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, int]:
-    """Call the kernel, growing the pair buffers when they overflow."""
+def _advance(
+    state: _State, dt: float, nsteps: int, flags, t=0.0, t_out=0.0, cfl=None
+) -> tuple[int, int, int, float]:
+    """Call the kernel, growing the pair buffers when they overflow: `nsteps` steps of dt,
+    or with `cfl` adaptive steps from t up to t_out (at most nsteps). Returns (steps,
+    status, particle, t). The lengths of the steps taken go to state.dt_log."""
     total = 0
     while True:
-        steps, status, bad = kernels.advance(
+        dt_log = np.zeros(nsteps - total)
+        steps, status, bad, t, dt_prev = kernels.advance(
             state.x,
             state.rho_half,
             state.u_half,
@@ -300,10 +344,16 @@ def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, in
             state.dt_prev,
             dt,
             nsteps - total,
+            t,
+            t_out,
+            cfl or 0.0,
+            dt_log,
             state.mass,
             state.rho0,
             state.inv_ca,
             state.sound,
+            state.impedance,
+            state.layer,
             *state.params,
             state.pairs,
             state.work,
@@ -315,10 +365,10 @@ def _advance(state: _State, dt: float, nsteps: int, flags) -> tuple[int, int, in
             *flags,
         )
         total += steps
-        if steps:
-            state.dt_prev = dt
+        state.dt_prev = dt_prev
+        state.dt_log.append(dt_log[:steps])
         if status != -1:
-            return total, status, bad
+            return total, status, bad, t
         state.allocate_pairs(2 * state.pairs[1].size)
 
 
@@ -332,6 +382,7 @@ def _failure(status, bad, state: _State, particles: Particles, scene: Scene, t, 
         f"(material {material}; {detail}); outputs up to the last good output time kept"
     )
     return {
+        "status": "unstable",
         "time": float(t),
         "step": int(step),
         "particle": int(bad),
@@ -384,6 +435,7 @@ def _conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) ->
     else:
         return None
     return {
+        "status": "unstable",
         "time": now.time,
         "step": now.step,
         "particle": -1,
