@@ -78,14 +78,15 @@ def interface_particles(scene):
     return out
 
 
-def assert_stops_clearly(result, criteria=None):
+def assert_stops_clearly(result, criteria=None, status="unstable"):
     """A run beyond the limit: the failure names time, step, particle and criterion, and the
-    outputs it kept are complete, earlier and clean."""
+    outputs it kept are complete, earlier and clean. `under-resolved`: the message starts
+    with the layer found too thin, then says how the run failed."""
     assert not result.completed
     failure = result.failure
-    assert failure["message"].startswith(
-        f"unstable at t = {failure['time']:.6g} (step {failure['step']})"
-    )
+    assert failure["status"] == status, failure["message"]
+    assert f"unstable at t = {failure['time']:.6g} (step {failure['step']})" in failure["message"]
+    assert failure["message"].startswith(status)
     assert failure["criterion"] in failure["message"]
     if criteria is not None:
         assert any(failure["criterion"].startswith(c) for c in criteria), failure["criterion"]
@@ -144,15 +145,17 @@ def test_density_ratio_100_and_1000_stop_at_the_interface(scene, rho0):
 
 
 def test_density_ratio_100_heavy_layer_is_stable_with_alpha_rho_0_8():
-    """Stronger mass flux carries the heavy layer 100:1 (and stops on the light order 1:100
-    only at t = 0.34), but the plateaus beside the interface are far off: the map's
-    'inaccurate'. Measured at t = 0.35: p 7.1, 15.8, 20.4 %."""
+    """Stronger mass flux carries the heavy layer 100:1 (and the light order 1:100 with the
+    adaptive step; it stopped at t = 0.34 with the fixed one), but the plateaus beside the
+    interface are far off: the map's 'inaccurate'. Measured at t = 0.35: p 7.1, 15.8, 20.4 %."""
     result = cached_run("hard-heavy-in-light", N, "numerics.alpha_rho=0.8")
     assert_stable(result)
     plateaus, _ = error_rows(result, [0.35])
     assert plateaus.p_mean_rel_error.max() > 0.1
     light = cached_run("hard-light-in-heavy", N, "numerics.alpha_rho=0.8")
-    assert assert_stops_clearly(light, ("particle order",))["time"] > 0.3
+    # it completes, flagged: the light layer is crushed below 2 h of its neighbours at t = 0.327
+    assert_stable(light)
+    assert 0.3 < light.under_resolved["time"] < 0.34 and light.under_resolved["layer"] == 2
 
 
 # --- Ca ratios -------------------------------------------------------------------------------

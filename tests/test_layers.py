@@ -106,5 +106,5 @@ def test_only_the_verb_handlers_of_the_cli_import_lazily():
 
 def test_a_run_does_not_load_analysis_studies_or_figures():
     files = {str(p.relative_to(PACKAGE)) for p in sources.verb_files("run")}
-    assert "sph/kernels.py" in files and "sph/solver.py" in files
+    assert "sph/kernels/riemann.py" in files and "sph/solver.py" in files
     assert not [f for f in files if f.startswith(("analysis/", "studies/", "figures/"))], files

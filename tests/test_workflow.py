@@ -345,7 +345,7 @@ def test_an_unchanged_rerun_does_nothing(sweep):
 
 
 def test_a_comment_in_a_kernel_module_reruns_the_simulations(sweep):
-    counts = _dry_run_after_edit(sweep, "sph/kernels.py")
+    counts = _dry_run_after_edit(sweep, "sph/kernels/paper.py")
     config = merged_config(ROOT / "config" / "test.yaml")
     assert counts["simulate"] == expected_jobs(config)["simulate"]
     assert counts["warm_numba_cache"] == 1

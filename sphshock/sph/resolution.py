@@ -3,55 +3,80 @@
 A light layer between heavy slabs is crushed by the physics (43x at a density ratio of
 1:1000 by t = 0.35): once it is thinner than about two smoothing lengths of the particles
 beside it, their kernels reach through it and no kernel method can carry its state. That
-is a limit of the resolution, not an instability of the scheme, and a run that reaches it
-stops with status `under-resolved`, the time and the layer, apart from `unstable` runs.
+is a limit of the resolution, not an instability of the scheme. A run that reaches it is
+flagged with the time and the layer; it goes on (many runs come through, the zone growing
+out of it), and if it then fails, its status is `under-resolved`, apart from `unstable`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-# A layer is under-resolved once thinner than this many smoothing lengths of a neighbour.
+# A layer, or the compressed zone of a layer next to an interface, is under-resolved once it
+# is thinner than this many smoothing lengths of the particle beside it ...
 THINNEST_IN_H = 2.0
+# ... where the zone is the particles whose h is below h_beside / ZONE_CONTRAST, and it counts
+# only once one of them is compressed to h_beside / CRUSHED_CONTRAST: a shock that has just
+# entered a softer layer starts a thin zone too, but at a modest contrast (2.6 for a light
+# layer of the same Ca at u = 1), and it grows out of it within a few h/c.
+ZONE_CONTRAST = 2.0
+CRUSHED_CONTRAST = 4.0
 
 
-def layer_thickness(x, rho, mass, layer) -> np.ndarray:
-    """The thickness of each layer (its volume sum m/rho, the 1D length), in layer order."""
-    volume = np.asarray(mass) / np.asarray(rho)
-    return np.bincount(layer, weights=volume, minlength=int(layer.max()) + 1)
+def thin_zones(x, volume, h, material, layer, kappa) -> list[dict]:
+    """The layers, or the compressed zones of layers, too thin for the kernels beside them.
 
-
-def thin_layers(state: dict, particles, scene, factor: float = THINNEST_IN_H) -> list[dict]:
-    """The layers thinner than `factor` smoothing lengths of a particle of another material
-    in contact with them (its kernel support reaching the layer), with the numbers."""
-    x, rho, h = state["x"], state["rho"], state["h"]
-    layer = particles.layer
-    thickness = layer_thickness(x, rho, particles.mass, layer)
-    kappa = scene.numerics.kappa
+    Elements (particles, or the cells of an exact profile) in order along x, each with its
+    volume (length), smoothing length, material and layer. At every contact of two elements
+    of different materials (closer than kappa h of the neighbour), for the layer on each side:
+    the whole layer is too thin when its length is below THINNEST_IN_H h_beside; its zone
+    (the elements from the contact on with h < h_beside/ZONE_CONTRAST) is too thin when it
+    is below THINNEST_IN_H h_beside with one of its elements at h < h_beside/CRUSHED_CONTRAST.
+    """
+    n = x.size
+    length = np.bincount(layer, weights=volume, minlength=int(layer.max()) + 1)
     found = []
-    starts = np.flatnonzero(np.diff(layer)) + 1  # first particle of every layer but the first
-    edges = np.concatenate([[0], starts, [x.size]])
-    for k in range(edges.size - 1):
-        first, last = edges[k], edges[k + 1] - 1
-        neighbours = [
-            j
-            for j, own in ((first - 1, first), (last + 1, last))
-            if 0 <= j < x.size
-            and particles.material[j] != particles.material[own]
-            and abs(x[j] - x[own]) < kappa * h[j]
-        ]
-        if not neighbours:
-            continue
-        h_beside = max(h[j] for j in neighbours)
-        if thickness[layer[first]] < factor * h_beside:
-            found.append(
-                {
-                    "layer": int(layer[first]),
-                    "material": scene.material_names[particles.material[first]],
-                    "thickness": float(thickness[layer[first]]),
-                    "h_beside": float(h_beside),
-                }
-            )
+    for i in np.flatnonzero(material[1:] != material[:-1]):
+        left, right = i, i + 1
+        for own, beside, step in ((right, left, 1), (left, right, -1)):
+            h_beside = h[beside]
+            if abs(x[right] - x[left]) >= kappa * h_beside:
+                continue  # not in contact (a gap)
+            thickness, j, crushed = 0.0, own, False
+            while 0 <= j < n and layer[j] == layer[own] and h[j] < h_beside / ZONE_CONTRAST:
+                thickness += volume[j]
+                crushed |= h[j] < h_beside / CRUSHED_CONTRAST
+                j += step
+            what = None
+            if length[layer[own]] < THINNEST_IN_H * h_beside:
+                what, thickness = "layer", length[layer[own]]
+            elif crushed and thickness < THINNEST_IN_H * h_beside:
+                what = "compressed zone"
+            if what:
+                found.append(
+                    {
+                        "layer": int(layer[own]),
+                        "what": what,
+                        "thickness": float(thickness),
+                        "h_beside": float(h_beside),
+                        "x": float(0.5 * (x[left] + x[right])),
+                    }
+                )
+    return found
+
+
+def thin_layers(state: dict, particles, scene) -> list[dict]:
+    """`thin_zones` of a run's state, with the material of each layer found."""
+    found = thin_zones(
+        state["x"],
+        particles.mass / state["rho"],
+        state["h"],
+        particles.material,
+        particles.layer,
+        scene.numerics.kappa,
+    )
+    for entry in found:
+        entry["material"] = scene.layers[entry["layer"]].material
     return found
 
 
@@ -62,7 +87,8 @@ def under_resolved(state: dict, particles, scene, t: float, step: int) -> dict |
         return None
     first = thin[0]
     criterion = (
-        f"layer {first['layer']} ({first['material']}) {first['thickness']:.3g} thick, "
+        f"{first['what']} of layer {first['layer']} ({first['material']}) at x = "
+        f"{first['x']:.4g} is {first['thickness']:.3g} thick, "
         f"below {THINNEST_IN_H:g} h = {THINNEST_IN_H * first['h_beside']:.3g} of its neighbours"
     )
     return {
@@ -72,6 +98,5 @@ def under_resolved(state: dict, particles, scene, t: float, step: int) -> dict |
         "particle": -1,
         "layer": first["layer"],
         "criterion": criterion,
-        "message": f"under-resolved at t = {t:.6g} (step {step}): {criterion}; "
-        "outputs up to the last good output time kept",
+        "message": f"under-resolved at t = {t:.6g} (step {step}): {criterion}",
     }

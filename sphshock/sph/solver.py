@@ -116,6 +116,9 @@ class RunResult:
     peak_rss_mb: float = 0.0
     dt_history: np.ndarray = field(default_factory=lambda: np.empty(0))  # every step's dt
     failure: dict | None = None  # None when the run completed
+    # the first state with a layer too thin for the kernels beside it (sph.resolution), if any:
+    # a run may complete through it; a failure after it is `under-resolved`, not `unstable`
+    under_resolved: dict | None = None
 
     @property
     def completed(self) -> bool:
@@ -297,21 +300,28 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
             result.history.append(sample)
             # the kernel checks each state before it takes a step from it; this checks the
             # state reached, so that no output (nor the last state, at t_end) goes unchecked
-            result.failure = (
-                _state_failure(synced, particles, scene, t, step)
-                or _conservation_failure(result.output_diagnostics[0], sample, scene)
-                or under_resolved(synced, particles, scene, t, step)
-            )
+            result.failure = _state_failure(
+                synced, particles, scene, t, step
+            ) or _conservation_failure(result.output_diagnostics[0], sample, scene)
             if result.failure:
                 break
+            result.under_resolved = result.under_resolved or under_resolved(
+                synced, particles, scene, t, step
+            )
             report(t, scene.t_end, step, time.perf_counter() - wall0)
         if result.failure:
-            if result.failure["status"] == "unstable":
-                # a crossing that follows a layer squeezed below the resolution is that
-                result.failure = (
-                    under_resolved(state.synchronised(plan, eta), particles, scene, t, step)
-                    or result.failure
-                )
+            # a failure that follows a layer squeezed below the resolution is that
+            thin = result.under_resolved or under_resolved(
+                state.synchronised(plan, eta), particles, scene, t, step
+            )
+            if thin:
+                result.under_resolved = thin
+                result.failure = {
+                    **result.failure,
+                    "status": "under-resolved",
+                    "layer": thin["layer"],
+                    "message": f"{thin['message']}; then {result.failure['message']}",
+                }
             break
         t = t_out
         snapshot = state.synchronised(plan, eta)

@@ -71,19 +71,6 @@ RUN_DIR = "results/runs"
 LOG_DIR = "logs/runs"
 BENCHMARK_DIR = "results/benchmarks/runs"
 
-# The package modules a run executes: a change in any of them makes the runs stale.
-RUN_MODULES = (
-    "__init__.py",
-    "__main__.py",
-    "cli.py",
-    "scene.py",
-    "eos.py",
-    "effects.py",
-    "kernels.py",
-    "solver.py",
-    "io.py",
-)
-
 # Numbers as they may appear in a path: what Python's repr of a float or int gives.
 NUMBER_PATTERN = r"[0-9]+(\.[0-9]+)?(e[-+][0-9]+)?"
 
@@ -536,17 +523,3 @@ class Study:
             return True
 
         return [case for case in self.cases if matches(case)]
-
-
-def run_sources() -> list[str]:
-    """Absolute paths of the package files a run depends on (modules and built-in scenes)."""
-    root = Path(__file__).resolve().parent
-    files = [root / name for name in RUN_MODULES if (root / name).exists()]
-    files += sorted((root / "scenes").glob("*.yaml"))
-    return [str(f) for f in files]
-
-
-def module_sources(*names: str) -> list[str]:
-    """Absolute paths of the named package modules that exist (e.g. summary, errors)."""
-    root = Path(__file__).resolve().parent
-    return [str(root / f"{name}.py") for name in names if (root / f"{name}.py").exists()]
