@@ -9,12 +9,16 @@
 #   Ca = Ca_ratio and rho0 = density_ratio = Z*sqrt(Ca_ratio). The default Z = 1 keeps the
 #   impedance equal, as in the paper's benchmark (Ca ratio 0.25, density ratio 0.5).
 #   A grid may give density_ratio values instead of impedance_ratio (Z = density/sqrt(Ca)).
-#   The time step follows the resolution: numerics.dt = null, numerics.cfl = time_step.cfl.
+#   The time step follows the resolution: adaptive (numerics.cfl = time_step.cfl, eq. 20 on
+#   every step) for the schemes in time_step.adaptive, else fixed at cfl times the limit (20)
+#   of the initial state (numerics.dt), as the paper did.
+#   scheme: paper (the paper's, the default of every grid) or riemann (docs/scheme.md).
 
 t_end: 0.35
 output_times: [0.1, 0.2, 0.35]
 time_step:
   cfl: 0.1            # safety factor of eq. (20); 0.1 gives dt = 1e-4 at n = 400 (zisis2013)
+  adaptive: [riemann] # these schemes re-evaluate (20) every step; paper keeps the fixed step
 overrides: {}         # further scene keys for every case, e.g. {numerics.alpha_u: 1.0}
 
 layouts:
@@ -54,6 +58,19 @@ grids:
     layout: [sandwich]
     Ca_ratio: [0.25]
     alpha_rho: [0.0, 0.4]
+    n_per_length: [100, 200, 400, 800, 1600]
+  # the riemann scheme beside the paper's, at its own strength alpha_rho = 1
+  - name: riemann
+    layout: [sandwich, bilayer, gap, stack]
+    Ca_ratio: [0.0001, 0.01, 0.25, 4.0, 100.0]
+    scheme: [riemann]
+    alpha_rho: [1.0]
+    n_per_length: [200]
+  - name: riemann-resolution
+    layout: [sandwich]
+    Ca_ratio: [0.25]
+    scheme: [riemann]
+    alpha_rho: [1.0]
     n_per_length: [100, 200, 400, 800, 1600]
 
 summary:
@@ -127,6 +144,20 @@ stability:
       density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
       alpha_rho: [0.0, 0.4, 0.8]
       n_per_length: [200]
+    - name: stability-map-riemann      # the same map for the riemann scheme
+      layout: [bilayer, sandwich]
+      Ca_ratio: [0.0001, 1.0, 100.0]
+      density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
+      scheme: [riemann]
+      alpha_rho: [1.0]
+      n_per_length: [100]
+    - name: stability-resolution-riemann
+      layout: [bilayer, sandwich]
+      Ca_ratio: [1.0]
+      density_ratio: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]
+      scheme: [riemann]
+      alpha_rho: [1.0]
+      n_per_length: [200]
   measure: p_mean_rel_error   # relative error of p = relative error of the compression rho - rho0
   threshold: 0.1
   n_per_length: 100           # resolution of the map's main rows
@@ -157,4 +188,17 @@ treatments:
       Ca_ratio: [0.25]
       mass_flux_form: [paper, volume, delta]
       alpha_rho: [0.1, 0.4, 1.0]
+      n_per_length: [200, 400, 800]
+    - name: treatments-riemann           # the riemann scheme on the same three cases
+      layout: [sandwich, stack12]
+      Ca_ratio: [0.25]
+      scheme: [riemann]
+      alpha_rho: [0.4, 1.0]
+      n_per_length: [200, 400, 800]
+    - name: treatments-riemann-reflecting
+      layout: [bilayer]
+      Ca_ratio: [0.25]
+      density_ratio: [10.0]
+      scheme: [riemann]
+      alpha_rho: [0.4, 1.0]
       n_per_length: [200, 400, 800]

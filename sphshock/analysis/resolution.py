@@ -14,7 +14,7 @@ import numpy as np
 
 from sphshock.exact.solution import exact_solution
 from sphshock.scene import Scene
-from sphshock.sph.resolution import thin_zones
+from sphshock.sph.resolution import same_properties, thin_zones
 
 # Exact-profile cells per initial particle spacing (besides the edges at contacts and shocks).
 CELLS_PER_SPACING = 40
@@ -45,8 +45,10 @@ def exact_thin_zones(scene: Scene, t: float, n_cells: int | None = None) -> list
         layer[x >= contact["x"]] = contact["right_layer"]
     names = scene.material_names
     rho0 = np.array([scene.materials[n].rho0 for n in names])[material]
+    Ca = np.array([scene.materials[n].Ca for n in names])[material]
     h = scene.numerics.eta * rho0 / (scene.n_per_length * rho)
-    found = thin_zones(x, width, h, material, layer, scene.numerics.kappa)
+    key = same_properties(rho0, Ca)
+    found = thin_zones(x, width, h, key, layer, scene.numerics.kappa)
     for entry in found:
         entry["material"] = scene.layers[entry["layer"]].material
     return found

@@ -10,21 +10,25 @@ import warnings
 import xarray as xr
 
 
-def one_form(ds: xr.Dataset, form: str = "paper") -> xr.Dataset:
-    """The summary at one interface treatment (mass_flux_form), that axis dropped.
+def one_form(ds: xr.Dataset, form: str = "paper", scheme: str = "paper") -> xr.Dataset:
+    """The summary at one scheme and interface treatment (numerics.scheme, mass_flux_form),
+    those axes dropped.
 
-    The figures of the sweep compare alpha_rho, ratios and layouts for one treatment;
-    the treatments are compared side by side by `sphshock.studies.treatments`."""
-    if "mass_flux_form" not in ds.dims:
-        return ds
-    forms = [str(f) for f in ds["mass_flux_form"].values]
-    if form not in forms:
-        if len(forms) != 1:
-            raise ValueError(
-                f"the summary has no runs with mass_flux_form {form!r} (it has {', '.join(forms)})"
-            )
-        form = forms[0]
-    return ds.sel(mass_flux_form=form, drop=True)
+    The figures of the sweep compare alpha_rho, ratios and layouts for one treatment of the
+    paper's scheme; the schemes and treatments are compared side by side by
+    `sphshock.studies.treatments` and the stability map."""
+    for axis, want in (("scheme", scheme), ("mass_flux_form", form)):
+        if axis not in ds.dims:
+            continue
+        have = [str(v) for v in ds[axis].values]
+        if want not in have:
+            if len(have) != 1:
+                raise ValueError(
+                    f"the summary has no runs with {axis} {want!r} (it has {', '.join(have)})"
+                )
+            want = have[0]
+        ds = ds.sel({axis: want}, drop=True)
+    return ds
 
 
 def error_variables(ds: xr.Dataset) -> list[str]:

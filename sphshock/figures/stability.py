@@ -15,9 +15,10 @@ from sphshock.studies.stability import CATEGORIES, COLORS, MAIN_AXES, answer_lin
 def stability_map_figure(
     table: pd.DataFrame, lim: pd.DataFrame, path, n_per_length: int | None = None
 ) -> Path:
-    """Panels layout x alpha_rho; in each, density ratio across and Ca ratio down (rows of
-    other resolutions below, for the Ca ratios run there); cells coloured by category,
-    unstable cells with the time the run stopped."""
+    """Panels layout x (scheme, alpha_rho) (and any further case axis that varies, e.g. the
+    interface treatment); in each, density ratio across and Ca ratio down (rows of other
+    resolutions below, for the Ca ratios run there); cells coloured by category, unstable and
+    under-resolved cells with the time the run stopped."""
     from sphshock.figures.style import legend_below, pyplot, save_figure
 
     plt = pyplot()
@@ -26,20 +27,16 @@ def stability_map_figure(
 
     n_map = int(n_per_length or table["n_per_length"].value_counts().idxmax())
     extra = [a for a in AXES if a not in MAIN_AXES and a in table and table[a].nunique() > 1]
+    # one column per (further axes, alpha_rho) that was run: e.g. paper at 0, 0.4, 0.8 and
+    # riemann at its own 1
     table = table.assign(
-        layout=[
-            ", ".join(str(v) for v in values)
-            for values in zip(*(table[a] for a in ["layout", *extra]))
-        ]
-    )
-    lim = lim.assign(
-        layout=[
-            ", ".join(str(v) for v in values)
-            for values in zip(*(lim[a] for a in ["layout", *extra]))
+        column=[
+            ", ".join([*(str(v) for v in values[:-1]), f"alpha_rho = {values[-1]:g}"])
+            for values in zip(*(table[a] for a in [*extra, "alpha_rho"]))
         ]
     )
     layouts = list(dict.fromkeys(table["layout"]))
-    alphas = sorted(table["alpha_rho"].unique())
+    alphas = list(dict.fromkeys(table.sort_values([*extra, "alpha_rho"], kind="stable")["column"]))
     ratios = sorted(table["density_ratio"].unique())
     rows = [
         (n_map, c)
@@ -61,7 +58,7 @@ def stability_map_figure(
         sharey=True,
         figsize=(2.6 * len(alphas) + 1.6, 0.42 * len(rows) * len(layouts) + 2.4),
     )
-    index = table.set_index(["layout", "n_per_length", "Ca_ratio", "alpha_rho", "density_ratio"])
+    index = table.set_index(["layout", "n_per_length", "Ca_ratio", "column", "density_ratio"])
     for r, layout in enumerate(layouts):
         for c, alpha in enumerate(alphas):
             ax = axes[r, c]
@@ -73,7 +70,7 @@ def stability_map_figure(
                         continue
                     case = index.loc[key]
                     grid[i, j] = names.index(case["category"])
-                    if case["category"] == "unstable":
+                    if case["category"] in ("unstable", "under-resolved"):
                         ax.text(
                             j,
                             i,
@@ -97,16 +94,16 @@ def stability_map_figure(
             ax.set_yticklabels(
                 [f"Ca {ca:g}" + ("" if n == n_map else f", n {n}") for n, ca in rows], fontsize=7
             )
-            ax.set_title(f"{layout}, alpha_rho = {alpha:g}", fontsize=9)
+            ax.set_title(f"{layout}, {alpha}", fontsize=9)
             if r == len(layouts) - 1:
                 ax.set_xlabel("density ratio rho0(beta)/rho0(alpha)", fontsize=8)
         axes[r, 0].set_ylabel("Ca ratio of beta", fontsize=8)
     threshold = table.attrs.get("threshold", np.nan)
     measure = table.attrs.get("measure", "")
-    answer = [line.strip() for line in answer_lines(lim)[: 1 + len(alphas)]]
+    answer = _equal_stiffness_answer(lim)
     fig.suptitle(
         f"Stability map, n_per_length = {n_map} (rows below the line: other "
-        "resolutions)\n" + "\n".join(answer[1:]),
+        "resolutions). Largest density ratio stable at Ca ratio 1:\n" + "\n".join(answer),
         fontsize=8,
     )
     legend_below(
@@ -118,9 +115,27 @@ def stability_map_figure(
                 label=f"completed, {measure} > {threshold:g} (number: the error)",
             ),
             Patch(color=COLORS["unstable"], label="unstable (number: time it stopped)"),
+            Patch(
+                color=COLORS["under-resolved"],
+                label="under-resolved: a layer thinner than 2 h (number: time it stopped)",
+            ),
             Patch(color=COLORS["unmeasured"], label="completed, no plateau to measure"),
             Patch(color=COLORS["not run"], label="not run"),
         ],
         ncol=3,
     )
     return save_figure(fig, path)
+
+
+def _equal_stiffness_answer(lim: pd.DataFrame) -> list[str]:
+    """The answer lines at equal stiffness (Ca ratio 1), one per scheme (or further axis)
+    and alpha_rho, for the title."""
+    lines, prefix, keep = [], "", False
+    for line in answer_lines(lim):
+        if line.endswith(":") and not line.startswith("Largest"):
+            prefix = line[:-1] + ", "
+        elif line.startswith("Largest"):
+            keep = "equal stiffness" in line
+        elif keep:
+            lines.append(prefix + line.strip())
+    return lines

@@ -27,8 +27,9 @@ def thin_zones(x, volume, h, material, layer, kappa) -> list[dict]:
     """The layers, or the compressed zones of layers, too thin for the kernels beside them.
 
     Elements (particles, or the cells of an exact profile) in order along x, each with its
-    volume (length), smoothing length, material and layer. At every contact of two elements
-    of different materials (closer than kappa h of the neighbour), for the layer on each side:
+    volume (length), smoothing length, material (a key equal for equal properties) and
+    layer. At every contact of two elements of different materials (closer than kappa h of
+    the neighbour), for the layer on each side:
     the whole layer is too thin when its length is below THINNEST_IN_H h_beside; its zone
     (the elements from the contact on with h < h_beside/ZONE_CONTRAST) is too thin when it
     is below THINNEST_IN_H h_beside with one of its elements at h < h_beside/CRUSHED_CONTRAST.
@@ -65,13 +66,20 @@ def thin_zones(x, volume, h, material, layer, kappa) -> list[dict]:
     return found
 
 
+def same_properties(rho0, Ca) -> np.ndarray:
+    """A material key per element: equal for elements of equal rho0 and Ca (the projectile
+    gamma and the target alpha of the same properties are one material to the kernels)."""
+    _, key = np.unique(np.stack([rho0, Ca]), axis=1, return_inverse=True)
+    return key.ravel()
+
+
 def thin_layers(state: dict, particles, scene) -> list[dict]:
     """`thin_zones` of a run's state, with the material of each layer found."""
     found = thin_zones(
         state["x"],
         particles.mass / state["rho"],
         state["h"],
-        particles.material,
+        same_properties(particles.rho0, particles.Ca),
         particles.layer,
         scene.numerics.kappa,
     )

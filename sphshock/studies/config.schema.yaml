@@ -39,6 +39,15 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.1
+      adaptive:
+        description: >
+          the schemes whose cases step adaptively (numerics.cfl: eq. 20 on every step's
+          state); the others take a fixed step, cfl times the limit (20) of the initial
+          state, as the paper did
+        type: array
+        uniqueItems: true
+        default: [riemann]
+        items: {enum: [paper, riemann]}
   overrides:
     $ref: "#/$defs/dotted_overrides"
     default: {}
@@ -121,6 +130,16 @@ properties:
           minItems: 1
           uniqueItems: true
           items: {type: number, minimum: 0}
+        scheme:
+          description: >
+            numerics.scheme: paper = the paper's eqs. (13), (14), (22), (23); riemann =
+            impedance-weighted pair Riemann problems (docs/scheme.md), which takes only
+            mass_flux_form paper
+          type: array
+          minItems: 1
+          uniqueItems: true
+          default: [paper]
+          items: {enum: [paper, riemann]}
         mass_flux_form:
           description: >
             interface treatments (effects.mass_flux_form): paper = eq. (23); volume = (23)

@@ -8,9 +8,10 @@ A config (``config/config.yaml``, checked against
   layers alternating between two materials). Layers of material ``alpha`` are the
   *outer* material, layers of ``beta`` the *inner* one.
 - ``grids``: one or more products of the axes ``layout``, ``n_per_length``,
-  ``Ca_ratio``, ``impedance_ratio``, ``mass_flux_form`` (the interface treatment,
-  default ``[paper]``) and ``alpha_rho``. The study is the union of the
-  grids; a case that two grids share is run once.
+  ``Ca_ratio``, ``impedance_ratio``, ``scheme`` (``numerics.scheme``, default ``[paper]``),
+  ``mass_flux_form`` (the paper scheme's interface treatment, default ``[paper]``; a
+  ``riemann`` case takes only ``paper``, its own term having no forms) and ``alpha_rho``.
+  The study is the union of the grids; a case that two grids share is run once.
 
 How a case becomes a scene (the rule the workflow documents):
 
@@ -23,15 +24,16 @@ How a case becomes a scene (the rule the workflow documents):
 - ``materials.beta.Ca = Ca_ratio * materials.alpha.Ca`` and
   ``materials.beta.rho0 = density_ratio * materials.alpha.rho0`` (alpha is
   rho0 = 1, Ca = 1 in every built-in scene, so the ratios are beta's values);
-- ``numerics.alpha_rho``, ``effects.mass_flux_form`` and ``n_per_length`` from the axes;
-  ``numerics.dt = null`` and
-  ``numerics.cfl`` from ``time_step.cfl``, so the time step follows the resolution
-  (cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013);
+- ``numerics.scheme``, ``numerics.alpha_rho``, ``effects.mass_flux_form`` and
+  ``n_per_length`` from the axes; the time step from ``time_step.cfl``: adaptive
+  (``numerics.cfl``, eq. 20 on every step) for the schemes in ``time_step.adaptive``
+  (default ``[riemann]``), else fixed at cfl times the limit (20) of the initial state
+  (``numerics.dt``; cfl 0.1 gives dt = 1e-4 at n = 400 for zisis2013, as the paper);
 - ``t_end`` and ``output_times`` of the config, then the layout's and the config's
   ``overrides`` (dotted scene keys).
 
 Each case has one path,
-``layout~L/n_per_length~N/Ca_ratio~C/impedance_ratio~Z/mass_flux_form~F/alpha_rho~A``
+``layout~L/n_per_length~N/Ca_ratio~C/impedance_ratio~Z/scheme~S/mass_flux_form~F/alpha_rho~A``
 (values written as Python prints them), under ``results/runs/`` (``.nc``), ``logs/runs/``
 and ``results/benchmarks/runs/``. This module never imports Snakemake; the
 workflow calls it.
@@ -52,6 +54,7 @@ from pathlib import Path
 
 from sphshock.scene import (
     MASS_FLUX_FORMS,
+    SCHEMES,
     Scene,
     SceneError,
     builtin_names,
@@ -61,10 +64,19 @@ from sphshock.scene import (
 
 from .config import StudyError, validated
 
-AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "mass_flux_form", "alpha_rho")
+AXES = (
+    "layout",
+    "n_per_length",
+    "Ca_ratio",
+    "impedance_ratio",
+    "scheme",
+    "mass_flux_form",
+    "alpha_rho",
+)
 FLOAT_AXES = ("Ca_ratio", "impedance_ratio", "alpha_rho")
-STRING_AXES = ("layout", "mass_flux_form")
+STRING_AXES = ("layout", "scheme", "mass_flux_form")
 DEFAULT_FORM = "paper"
+DEFAULT_SCHEME = "paper"
 OUTER, INNER = "alpha", "beta"
 
 RUN_DIR = "results/runs"
@@ -148,6 +160,7 @@ class Case:
     impedance_ratio: float
     alpha_rho: float
     mass_flux_form: str = DEFAULT_FORM  # effects.mass_flux_form: the interface treatment
+    scheme: str = DEFAULT_SCHEME  # numerics.scheme
 
     @property
     def stem(self) -> str:
@@ -285,13 +298,16 @@ class Study:
     def _expand(self) -> tuple[list[Case], dict]:
         cases, grids_of = [], {}
         for grid in self.config["grids"]:
-            for layout, n, ca, form, alpha in itertools.product(
+            for layout, n, ca, scheme, form, alpha in itertools.product(
                 grid["layout"],
                 grid["n_per_length"],
                 grid["Ca_ratio"],
+                grid["scheme"],
                 grid["mass_flux_form"],
                 grid["alpha_rho"],
             ):
+                if scheme != "paper" and form != DEFAULT_FORM:
+                    continue  # the forms are the paper scheme's; riemann has its own term
                 ca = float(ca)
                 if "density_ratio" in grid:
                     zs = [impedance_ratio(ca, float(d)) for d in grid["density_ratio"]]
@@ -305,6 +321,7 @@ class Study:
                         impedance_ratio=z,
                         alpha_rho=float(alpha),
                         mass_flux_form=str(form),
+                        scheme=str(scheme),
                     )
                     if case not in grids_of:
                         cases.append(case)
@@ -328,10 +345,15 @@ class Study:
                 f"mass_flux_form~{text['mass_flux_form']}: unknown form; known: "
                 f"{', '.join(MASS_FLUX_FORMS)}"
             )
+        if text["scheme"] not in SCHEMES:
+            raise StudyError(
+                f"scheme~{text['scheme']}: unknown scheme; known: {', '.join(SCHEMES)}"
+            )
         case = Case(
             layout=text["layout"],
             n_per_length=int(text["n_per_length"]),
             mass_flux_form=text["mass_flux_form"],
+            scheme=text["scheme"],
             **{axis: float(text[axis]) for axis in FLOAT_AXES},
         )
         for axis in AXES[1:]:
@@ -408,13 +430,25 @@ class Study:
         out["n_per_length"] = case.n_per_length
         out["t_end"] = float(self.config["t_end"])
         out["output_times"] = [float(t) for t in self.config["output_times"]]
+        out["numerics.scheme"] = case.scheme
         out["numerics.alpha_rho"] = case.alpha_rho
         out["effects.mass_flux_form"] = case.mass_flux_form
+        step = self.config["time_step"]
         out["numerics.dt"] = None
-        out["numerics.cfl"] = float(self.config["time_step"]["cfl"])
+        out["numerics.cfl"] = float(step["cfl"])
+        if case.scheme not in step["adaptive"]:
+            # a fixed step, cfl times the limit (20) on the initial state (as the paper did)
+            out["numerics.dt"] = self._initial_step(case, out)
+            out["numerics.cfl"] = None
         out.update(self.layouts[case.layout].get("overrides") or {})
         out.update(self.config["overrides"])
         return out
+
+    def _initial_step(self, case: Case, overrides: dict) -> float:
+        data = self._base_scenes[case.layout].model_dump(mode="json")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # off-lattice edges: reported by check_scenes
+            return scene_from_dict(data, overrides, source=case.layout).time_step()
 
     def set_arguments(self, case: Case) -> list[str]:
         """``--set KEY=VALUE`` arguments of `sphshock run` for a case (not shell-quoted)."""

@@ -10,6 +10,10 @@ that summary and
 
 - **classifies each case** (`classify`):
   ``unstable``   the run was stopped by the stability guard (its criterion and time kept);
+  ``under-resolved`` it was stopped after a layer (or the compressed zone of one) became
+                 thinner than 2 h of its neighbours (`sphshock.sph.resolution`): the
+                 resolution, not the scheme, gave out; it does not end the stable reach of
+                 the limits below, but it ends the accurate one;
   ``inaccurate`` it completed, but the worst plateau error ``measure`` over the output times
                  and the headline plateaus (`sphshock.analysis.selection.worst_over_table`: the
                  disturbed plateaus beside a material interface with at least 5 particles in
@@ -48,11 +52,12 @@ STABILITY_DIR = "results/stability"
 # the axes the map is drawn over; any other case axis (e.g. an interface treatment) names
 # its own panels
 MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
-CATEGORIES = ("stable", "inaccurate", "unstable", "unmeasured")
+CATEGORIES = ("stable", "inaccurate", "unstable", "under-resolved", "unmeasured")
 COLORS = {
     "stable": "#27ae60",
     "inaccurate": "#f39c12",
     "unstable": "#c0392b",
+    "under-resolved": "#8e44ad",
     "unmeasured": "#95a5a6",
     "not run": "#ececec",
 }
@@ -89,7 +94,14 @@ def classify(
 
     names = [
         n
-        for n in ("completed", "failure_time", "failure_criterion", "t_reached", "errors_status")
+        for n in (
+            "completed",
+            "outcome",
+            "failure_time",
+            "failure_criterion",
+            "t_reached",
+            "errors_status",
+        )
         if n in ds
     ]
     frame = ds[names].to_dataframe().reset_index()
@@ -107,7 +119,7 @@ def classify(
 
     def category(row, ok):
         if row["completed"] != 1:
-            return "unstable"
+            return "under-resolved" if row.get("outcome") == "under-resolved" else "unstable"
         if ok != "ok" or not np.isfinite(row["error"]):
             return "unmeasured"
         return "inaccurate" if row["error"] > threshold else "stable"
@@ -152,7 +164,10 @@ def limits(table: pd.DataFrame) -> pd.DataFrame:
             same = same.assign(contrast=contrast).sort_values("contrast")
             record = dict(zip(keys, key), order=order)
             equal_category = equal["category"].iloc[0] if not equal.empty else None
-            for name, bad in (("stable", ("unstable",)), ("accurate", ("unstable", "inaccurate"))):
+            for name, bad in (
+                ("stable", ("unstable",)),
+                ("accurate", ("unstable", "inaccurate", "under-resolved")),
+            ):
                 if equal_category in bad:  # not even equal densities
                     reach, first_bad = np.nan, 1.0
                 else:

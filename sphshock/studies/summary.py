@@ -14,7 +14,7 @@ case: the axes and the paths of its run, benchmark and log; see
   interface oscillations, shock positions, L1 errors, keyed by output time and
   plateau), whatever numeric variables it has.
 
-The result has dimensions ``layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form,
+The result has dimensions ``layout, n_per_length, Ca_ratio, impedance_ratio, scheme, mass_flux_form,
 alpha_rho``
 (NaN where a combination was not run: the grids need not fill the product) and the
 error table's own (``time, plateau``). It is written as netCDF (netCDF4 engine,
@@ -47,6 +47,15 @@ CASE_VARIABLES = {
     "t_reached": ("last output time the run wrote", "1"),
     "failure_time": ("time at which the run became unstable (NaN if it completed)", "1"),
     "failure_criterion": ("stability criterion that failed (empty if completed)", ""),
+    "outcome": (
+        "completed, unstable (stopped by the stability guard) or under-resolved (stopped "
+        "after a layer became thinner than 2 h of its neighbours: sphshock.sph.resolution)",
+        "",
+    ),
+    "under_resolved_time": (
+        "first time a layer was thinner than 2 h of its neighbours (NaN: never)",
+        "1",
+    ),
     "wall_seconds": ("solver wall time of the time loop (no start-up, no compilation)", "s"),
     "cpu_seconds": ("solver CPU time of the time loop", "s"),
     "compile_seconds": ("time spent compiling or loading the Numba kernels", "s"),
@@ -81,7 +90,7 @@ CASE_VARIABLES = {
     ),
     "errors_status": ("'ok', or why the error table of the run could not be computed", ""),
 }
-STRING_VARIABLES = ("failure_criterion", "errors_status")
+STRING_VARIABLES = ("failure_criterion", "outcome", "errors_status")
 RUN_ATTRIBUTES = (
     "wall_seconds",
     "cpu_seconds",
@@ -92,6 +101,7 @@ RUN_ATTRIBUTES = (
     "n_steps",
     "dt",
     "failure_time",
+    "under_resolved_time",
 )
 BENCHMARK_COLUMNS = {
     "s": "job_wall_seconds",
@@ -108,6 +118,7 @@ COORDINATES = {
         "over the outer alpha's",
         "1",
     ),
+    "scheme": ("numerics.scheme: paper (eqs. 13, 14, 22, 23) or riemann (docs/scheme.md)", ""),
     "mass_flux_form": (
         "interface treatment effects.mass_flux_form: paper (eq. 23), volume "
         "(23 with rho relaxed to the particle spacing), delta (delta-SPH)",
@@ -133,6 +144,9 @@ def run_record(ds: xr.Dataset) -> dict:
     completed = int(attrs.get("completed", 0))
     out["completed"] = completed
     out["failure_criterion"] = str(attrs.get("failure_criterion", "")) if not completed else ""
+    # runs written before the under-resolved status existed are unstable when they failed
+    failed_as = str(attrs.get("failure_status", "")) or "unstable"
+    out["outcome"] = "completed" if completed else failed_as
     if completed:
         out["failure_time"] = np.nan
     out["t_reached"] = float(ds["time"].max()) if ds.sizes.get("time", 0) else np.nan
@@ -327,7 +341,8 @@ def build_summary(
         # the table's descriptions of the exact solution (states, bounds, labels) follow from
         # the physics alone: they are stored without alpha_rho, taken from the run that
         # reached the most output times
-        physics = [a for a in AXES if a not in ("alpha_rho", "mass_flux_form")] + table_keys
+        physics = [a for a in AXES if a not in ("alpha_rho", "mass_flux_form", "scheme")]
+        physics += table_keys
         per_physics = [c for c in numeric if is_descriptor(c)]
         per_run = [c for c in numeric if c not in per_physics]
         merged = [ds, _to_dataset(tables[index + per_run], index, ())]
@@ -418,7 +433,8 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
         "source": f"sphshock {code_version()} (sphshock summarize)",
         "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
         " sphshock summarize",
-        "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, mass_flux_form and "
+        "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, scheme, "
+        "mass_flux_form and "
         "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
         "time and plateau key the error table of sphshock.analysis.plateau_errors (plateau is "
         "the table's row key within a time; see kind and label)",
@@ -426,7 +442,8 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
         "reference_cells": int(reference_cells or 0),
         "n_cases": int(np.isfinite(completed).sum()),
         "n_completed": int(np.nansum(completed == 1)),
-        "n_unstable": int(np.nansum(completed == 0)),
+        "n_unstable": int((ds["outcome"].values == "unstable").sum()),
+        "n_under_resolved": int((ds["outcome"].values == "under-resolved").sum()),
     }
     return ds
 

@@ -25,7 +25,7 @@ import re
 import shlex
 import sys
 
-from sphshock.scene import MASS_FLUX_FORMS
+from sphshock.scene import MASS_FLUX_FORMS, SCHEMES
 from sphshock.sources import code_digest
 from sphshock.studies.grid import (
     BENCHMARK_DIR,
@@ -63,6 +63,7 @@ wildcard_constraints:
     impedance_ratio=NUMBER_PATTERN,
     alpha_rho=NUMBER_PATTERN,
     mass_flux_form="|".join(MASS_FLUX_FORMS),
+    scheme="|".join(SCHEMES),
     study_dir="|".join(re.escape(d) for d in ("results", STABILITY_DIR, TREATMENTS_DIR)),
 
 
@@ -138,6 +139,7 @@ def paper_case_path(alpha_rho):
             "n_per_length": str(spec["n_per_length"]),
             "Ca_ratio": repr(float(spec["Ca_ratio"])),
             "impedance_ratio": repr(float(spec["impedance_ratio"])),
+            "scheme": "paper",
             "mass_flux_form": "paper",
             "alpha_rho": repr(float(alpha_rho)),
         }
