@@ -50,6 +50,9 @@ def main(argv: list[str] | None = None) -> int:
         if isinstance(err, InputError):
             print(f"error: {err}", file=sys.stderr)
             return EXIT_BAD_INPUT
+        if isinstance(err, BrokenPipeError):  # the reader stopped (e.g. `| head`): no error
+            sys.stdout = None  # nothing more to flush into the closed pipe
+            return 0
         print(
             f"error: internal error in sphshock {args.command}: {type(err).__name__}: {err} "
             "(run with --debug for the traceback)".replace("\n", " "),
@@ -115,8 +118,13 @@ def cmd_plan(args) -> int:
     print("effects:")
     print(plan.summary())
     dt, limit = scene.time_step(), scene.cfl_limit()
+    rule = (
+        f"adaptive (eq. 20 on every step, cfl = {scene.numerics.adaptive_cfl:g}), first"
+        if scene.numerics.adaptive_cfl
+        else "fixed:"
+    )
     print(
-        f"time step: dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
+        f"time step: {rule} dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
         f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x"
     )
     times = output_schedule(scene)

@@ -12,7 +12,16 @@ from sphshock.scene import MASS_FLUX_FORMS
 from sphshock.sph.effects import FORM_MEANING
 from sphshock.studies.treatments import COST, MEANINGS, MEASURES
 
-FORM_COLORS = {"paper": "tab:blue", "volume": "tab:green", "delta": "tab:orange"}
+FORM_COLORS = {
+    "paper": "tab:blue",
+    "volume": "tab:green",
+    "delta": "tab:orange",
+    "riemann": "tab:red",
+}
+TREATMENT_MEANING = {
+    **FORM_MEANING,
+    "riemann": "the riemann scheme (impedance-weighted pair Riemann problems)",
+}
 ALPHA_MARKERS = ["o", "s", "^", "D", "v", "P"]
 
 
@@ -43,7 +52,7 @@ def work_precision_figure(
         here = measures[measures["layout"] == layout]
         for row, name in enumerate(rows):
             ax = axes[row, col]
-            for (form, alpha), group in here.groupby(["mass_flux_form", "alpha_rho"]):
+            for (form, alpha), group in here.groupby(["treatment", "alpha_rho"]):
                 group = group.sort_values("n_per_length")
                 ok = group[group["completed"] == 1]
                 marker = ALPHA_MARKERS[alphas.index(alpha) % len(ALPHA_MARKERS)]
@@ -80,9 +89,9 @@ def work_precision_figure(
                     f"layout {layout}\n(n_per_length {', '.join(map(str, n_range))})", fontsize=10
                 )
     handles = [
-        Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3, label=f"{f}: {FORM_MEANING[f]}")
-        for f in MASS_FLUX_FORMS
-        if f in set(measures["mass_flux_form"])
+        Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3, label=f"{f}: {TREATMENT_MEANING[f]}")
+        for f in (*MASS_FLUX_FORMS, "riemann")
+        if f in set(measures["treatment"])
     ]
     handles += [
         Line2D(

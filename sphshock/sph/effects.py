@@ -23,6 +23,12 @@ FORM_MEANING = {
 }
 
 
+# Where the paper's scheme stops holding an interface (the stability map, docs/stability.md):
+# beyond a 1:10 density ratio at alpha_rho = 0.4, and a layer beside a much softer one.
+PAPER_DENSITY_CONTRAST = 10.0
+PAPER_CA_CONTRAST = 100.0
+
+
 @dataclass(frozen=True)
 class EffectsPlan:
     variable_h: bool
@@ -30,6 +36,9 @@ class EffectsPlan:
     mass_flux: bool
     reasons: dict
     mass_flux_form: str = "paper"
+    scheme: str = "paper"
+    # why the scene calls for the riemann scheme, when it runs the paper's ("" otherwise)
+    scheme_advice: str = ""
 
     def switches(self) -> dict:
         """The kernel switches this plan decides (`kernels.SWITCHES` but omega_volume, which
@@ -59,10 +68,17 @@ class EffectsPlan:
             f"  {name:<11} {'on ' if getattr(self, name) else 'off'}  {self.reasons[name]}"
             for name in EFFECTS
         ]
-        if self.mass_flux:
+        if self.mass_flux and self.scheme == "paper":
             lines.append(
                 f"  {'':<11}      form {self.mass_flux_form}: {FORM_MEANING[self.mass_flux_form]}"
             )
+        if self.scheme == "riemann" and self.mass_flux:
+            lines.append(
+                f"  {'':<11}      the riemann scheme's pressure-jump term on layer boundaries"
+            )
+        lines.append(f"  {'scheme':<11} {self.scheme}")
+        if self.scheme_advice:
+            lines.append(f"  {'':<11} advice: {self.scheme_advice}")
         return "\n".join(lines)
 
 
@@ -81,7 +97,37 @@ def plan_effects(scene: Scene) -> EffectsPlan:
         else:
             decided[name] = switch == "on"
             reasons[name] = f"set {switch} in the scene"
-    return EffectsPlan(reasons=reasons, mass_flux_form=scene.effects.mass_flux_form, **decided)
+    return EffectsPlan(
+        reasons=reasons,
+        mass_flux_form=scene.effects.mass_flux_form,
+        scheme=scene.numerics.scheme,
+        scheme_advice=scheme_advice(scene) if scene.numerics.scheme == "paper" else "",
+        **decided,
+    )
+
+
+def scheme_advice(scene: Scene) -> str:
+    """Why the paper's scheme is known not to hold an interface of this scene ("" if none):
+    a density contrast beyond PAPER_DENSITY_CONTRAST, or a Ca contrast of
+    PAPER_CA_CONTRAST or more, across a contact of two layers (the stability map)."""
+    for contact in scene.interfaces():
+        a, b = contact["left"], contact["right"]
+        if a is None or b is None:
+            continue
+        left, right = scene.materials[a], scene.materials[b]
+        density = max(left.rho0 / right.rho0, right.rho0 / left.rho0)
+        stiffness = max(left.Ca / right.Ca, right.Ca / left.Ca)
+        if density > PAPER_DENSITY_CONTRAST or stiffness >= PAPER_CA_CONTRAST:
+            what = (
+                f"density ratio {density:g}:1"
+                if density > PAPER_DENSITY_CONTRAST
+                else f"Ca ratio {stiffness:g}:1"
+            )
+            return (
+                f"the interface {a}|{b} at x = {contact['x']:g} has a {what}, beyond what the "
+                "paper's scheme holds (docs/stability.md); use numerics.scheme=riemann"
+            )
+    return ""
 
 
 def _approaching_layers(scene: Scene) -> list[tuple[int, int]]:

@@ -1,8 +1,10 @@
 """Interface treatments side by side: the comparison behind `snakemake treatments`.
 
-The treatments are the forms of the dissipative density term, ``effects.mass_flux_form``:
-``paper`` (eq. 23), ``volume`` (23 with the density relaxed to the particle spacing) and
-``delta`` (delta-SPH density diffusion in pressure form). The config block
+The treatments are the forms of the paper scheme's dissipative density term,
+``effects.mass_flux_form``: ``paper`` (eq. 23), ``volume`` (23 with the density relaxed to
+the particle spacing) and ``delta`` (delta-SPH density diffusion in pressure form), and
+beside them the ``riemann`` scheme (``numerics.scheme``; its pressure-jump term has no
+forms), each case's ``treatment``. The config block
 ``treatments:`` declares grids like the main study's (with ``mass_flux_form`` as an axis);
 its runs are ordinary cases under ``results/runs/`` and their summary is
 `sphshock.studies.summary`'s. This module reduces that summary to one row per case
@@ -91,8 +93,12 @@ def case_measures(ds: xr.Dataset) -> pd.DataFrame:
         .reset_index()
     )
     frame = frame[np.isfinite(frame["completed"].astype(float))]
+    # the paper scheme's forms and the riemann scheme (which has no forms) side by side
+    scheme = frame["scheme"] if "scheme" in frame else pd.Series("paper", index=frame.index)
+    frame["treatment"] = np.where(scheme == "paper", frame["mass_flux_form"], scheme)
     keep = [
         *AXES,
+        "treatment",
         "completed",
         "t_reached",
         "wall_seconds",
@@ -178,7 +184,7 @@ def headline_report(measures: pd.DataFrame, layout: str, n_per_length: int) -> s
         & (measures["completed"] == 1)
     ]
     results, oscillation = {}, {}
-    for _, row in chosen.sort_values(["mass_flux_form", "alpha_rho"]).iterrows():
+    for _, row in chosen.sort_values(["treatment", "alpha_rho"]).iterrows():
         case = Case(
             row["layout"],
             int(row["n_per_length"]),
@@ -186,8 +192,9 @@ def headline_report(measures: pd.DataFrame, layout: str, n_per_length: int) -> s
             float(row["impedance_ratio"]),
             float(row["alpha_rho"]),
             mass_flux_form=row["mass_flux_form"],
+            scheme=row.get("scheme", "paper"),
         )
-        key = f"{row['mass_flux_form']} alpha_rho={row['alpha_rho']:g}"
+        key = f"{row['treatment']} alpha_rho={row['alpha_rho']:g}"
         results[key] = headline(case.run_path)
         oscillation[key] = float(row["oscillation"])
     return headline_text(results, oscillation, layout, n_per_length)
