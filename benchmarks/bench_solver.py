@@ -7,11 +7,22 @@ Prints, side by side in one run, and writes benchmarks/results/solver.json:
   second new process needs to load the cache, and two processes started at once
   on an empty cache (both must finish, with the same result);
 - the time per step of the all-pairs NumPy evaluation (`sphshock.allpairs`) on
-  the same states, and the ratio.
+  the same states, and the ratio;
+- the two schemes side by side (numerics.scheme = paper and riemann, both with the fixed
+  step numerics.dt = 1e-4, so only their rates differ; riemann with its own alpha_rho and
+  omega), and the adaptive step (riemann with numerics.dt = null: cfl 0.1, one more pair
+  loop, `step_length`, per step), on zisis2013 at n_l = 400 and 1600: ns per particle-step
+  of whole runs (solver.run), and of the pair kernels alone (`pair_rates`,
+  `riemann_pair_rates`, `step_length`, each called in a compiled loop on one state, the
+  t = 0.2 state of the paper run). The repetitions of the variants are interleaved (a
+  noisy machine slows all alike) and their medians compared; written to
+  benchmarks/results/solver_schemes.json and .md.
 
-Run: python benchmarks/bench_solver.py   (about a minute)
+Run: python benchmarks/bench_solver.py   (about two minutes)
+     python benchmarks/bench_solver.py --schemes-only   (the schemes alone, about a minute)
 """
 
+import argparse
 import json
 import os
 import subprocess
@@ -20,10 +31,20 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+from numba import njit
+
 from sphshock.scene import load_scene
 from sphshock.sph import allpairs
 from sphshock.sph.effects import plan_effects
-from sphshock.sph.solver import run
+from sphshock.sph.kernels import (
+    SWITCHES,
+    compute_rates,
+    pair_rates,
+    riemann_pair_rates,
+    step_length,
+)
+from sphshock.sph.solver import _State, kernel_flags, make_particles, run
 
 RESULTS = Path(__file__).parent / "results"
 
@@ -88,7 +109,257 @@ def allpairs_seconds_per_step(bench: dict, repeats: int) -> float:
     return (time.perf_counter() - start) / repeats
 
 
+# The variants of the scheme comparison: overrides of zisis2013 (n_per_length added).
+FIXED_DT = 1e-4  # the scene's own; below the CFL limit (20) at n_l = 1600 (2.5e-4)
+VARIANTS = {
+    "paper": [f"numerics.dt={FIXED_DT}"],
+    "riemann": ["numerics.scheme=riemann", "numerics.alpha_rho=null", f"numerics.dt={FIXED_DT}"],
+    "riemann_adaptive": ["numerics.scheme=riemann", "numerics.alpha_rho=null", "numerics.dt=null"],
+}
+KERNEL_STATE_TIME = 0.2  # the state the kernels alone are timed on (shocks in every layer)
+
+
+def run_ns_per_particle_step(scene) -> tuple[float, object]:
+    result = run(scene, progress=False)
+    if not result.completed:
+        raise SystemExit(f"benchmark run failed: {result.failure['message']}")
+    return 1e9 * result.wall_seconds / (result.steps * result.particles.count), result
+
+
+def interleaved(timers: dict, rounds: int) -> dict:
+    """Call each timer (no argument, returns a time) once per round, in an order rotated from
+    round to round, after one call each to warm up: {name: list of times}."""
+    names = list(timers)
+    for name in names:
+        timers[name]()
+    times = {name: [] for name in names}
+    for r in range(rounds):
+        for name in names[r % len(names) :] + names[: r % len(names)]:
+            times[name].append(timers[name]())
+    return times
+
+
+@njit
+def _loop_pair_rates(reps, args, flags):
+    for _ in range(reps):
+        pair_rates(*args, *flags)
+
+
+@njit
+def _loop_riemann_pair_rates(reps, args, flags):
+    for _ in range(reps):
+        riemann_pair_rates(*args, *flags)
+
+
+@njit
+def _loop_step_length(reps, u, h, sound, du, pairs, cfl):
+    smallest = np.inf
+    for _ in range(reps):
+        smallest = min(smallest, step_length(u, h, sound, du, pairs, cfl))
+    return smallest
+
+
+def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, dict]:
+    """Timers (ns per particle per call) of the pair kernels alone, on one state: the paper
+    run's state at KERNEL_STATE_TIME, its rates' inputs prepared by `compute_rates` with
+    each scheme's own switches and parameters. Returns (timers, facts)."""
+    base = [f"n_per_length={n_per_length}", f"t_end={KERNEL_STATE_TIME}", "output_times=[]"]
+    scenes = {name: load_scene("zisis2013", base + VARIANTS[name]) for name in VARIANTS}
+    snapshot = run(scenes["paper"], progress=False).states[-1]
+    prepared = {}
+    for name in ("paper", "riemann"):
+        scene = scenes[name]
+        plan = plan_effects(scene)
+        state = _State(make_particles(scene), scene)
+        flags = kernel_flags(plan, scene.numerics)
+        x, u, rho = (snapshot[k].copy() for k in ("x", "u", "rho"))
+        h = state.h.copy()
+        per_particle = (state.mass, state.rho0, state.inv_ca, state.sound, state.impedance)
+        buffers = (state.pairs, state.work, state.drho, state.du)
+        npairs = compute_rates(
+            x, u, rho, h, *per_particle, state.layer, *state.params, *buffers, *flags
+        )
+        if npairs < 0:
+            raise SystemExit("benchmark: pair buffers too small")
+        prepared[name] = (state, flags, x, u, rho, h, npairs)
+
+    count = prepared["paper"][2].size
+    reps = max(1, int(target_calls / count))
+
+    def paper_args():
+        state, flags, x, u, rho, h, _ = prepared["paper"]
+        p, _, _, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, _ = state.work
+        _, _, alpha_u, beta, alpha_rho = state.params
+        per_particle = (x, u, p, state.sound, state.mass, rho, h, state.inv_ca, grad, inv_rho)
+        per_particle += (vol, cont, p_omega, grad_p, renorm)
+        args = (*per_particle, alpha_u, beta, alpha_rho, state.pairs, state.drho, state.du)
+        _, viscosity, mass_flux, _, delta_diffusion, _, _ = flags
+        return args, (viscosity, mass_flux, delta_diffusion)
+
+    def riemann_args():
+        state, flags, x, u, _, _, _ = prepared["riemann"]
+        p, _, _, grad, inv_rho, vol, cont, p_omega, _, _, _ = state.work
+        _, _, alpha_u, _, alpha_rho = state.params
+        per_particle = (x, u, p, grad, inv_rho, vol, cont, p_omega, state.impedance, state.layer)
+        args = (*per_particle, alpha_u, alpha_rho, state.pairs, state.drho, state.du)
+        _, viscosity, mass_flux, _, _, _, _ = flags
+        return args, (viscosity, mass_flux)
+
+    def timed(call):
+        def timer():
+            start = time.perf_counter()
+            call()
+            return 1e9 * (time.perf_counter() - start) / (reps * count)
+
+        return timer
+
+    p_args, p_flags = paper_args()
+    r_args, r_flags = riemann_args()
+    state, _, _, u, _, h, _ = prepared["riemann"]
+    timers = {
+        "paper": timed(lambda: _loop_pair_rates(reps, p_args, p_flags)),
+        "riemann": timed(lambda: _loop_riemann_pair_rates(reps, r_args, r_flags)),
+        "step_length": timed(
+            lambda: _loop_step_length(reps, u, h, state.sound, state.du, state.pairs, 0.1)
+        ),
+    }
+    facts = {
+        "pairs": prepared["paper"][6],
+        "calls_per_timing": reps,
+        "switches": {
+            name: [s for s, flag in zip(SWITCHES, prepared[name][1]) if flag] for name in prepared
+        },
+    }
+    return timers, facts
+
+
+def median(values) -> float:
+    return float(np.median(values))
+
+
+def paired_median(times: dict, a: str, b: str) -> float:
+    """The median over rounds of time a / time b within one round: both were taken within
+    moments of each other, so a slow spell of the machine mostly cancels."""
+    return median(np.array(times[a]) / np.array(times[b]))
+
+
+def scheme_comparison(n_per_length: int, run_rounds: int, kernel_rounds: int = 31) -> dict:
+    """The schemes and the adaptive step side by side at one n_per_length: whole runs and
+    the kernels alone, each timed in interleaved rounds."""
+    scenes = {
+        name: load_scene("zisis2013", [f"n_per_length={n_per_length}", *overrides])
+        for name, overrides in VARIANTS.items()
+    }
+    last = {}
+
+    def run_timer(name):
+        def timer():
+            ns, last[name] = run_ns_per_particle_step(scenes[name])
+            return ns
+
+        return timer
+
+    runs = interleaved({name: run_timer(name) for name in scenes}, run_rounds)
+    timers, facts = kernel_timers(n_per_length)
+    kernel = interleaved(timers, kernel_rounds)
+
+    run_med = {name: median(v) for name, v in runs.items()}
+    kernel_med = {name: median(v) for name, v in kernel.items()}
+    adaptive = paired_median(runs, "riemann_adaptive", "riemann")
+    return {
+        "n_per_length": n_per_length,
+        "particles": last["paper"].particles.count,
+        "steps": {name: last[name].steps for name in scenes},
+        "dt_fixed": FIXED_DT,
+        "alpha_rho": {name: scenes[name].numerics.alpha_rho for name in scenes},
+        "omega": {name: scenes[name].numerics.omega for name in scenes},
+        "run_rounds": run_rounds,
+        "kernel_rounds": kernel_rounds,
+        "kernel_state_time": KERNEL_STATE_TIME,
+        **facts,
+        # whole runs: solver.run wall time / (steps * particles), medians and per-round ratios
+        "run_ns_per_particle_step": run_med,
+        "run_ns_per_particle_step_all": runs,
+        "run_ratio_riemann_to_paper": paired_median(runs, "riemann", "paper"),
+        "adaptive_overhead_fraction": adaptive - 1.0,
+        "adaptive_overhead_ns_per_particle_step": (adaptive - 1.0) * run_med["riemann"],
+        # the kernels alone: ns per particle per call
+        "kernel_ns_per_particle": kernel_med,
+        "kernel_ns_per_particle_all": kernel,
+        "kernel_ratio_riemann_to_paper": paired_median(kernel, "riemann", "paper"),
+        "kernel_step_length_to_riemann": paired_median(kernel, "step_length", "riemann"),
+    }
+
+
+def schemes_table(rows: list[dict]) -> list[str]:
+    """The comparison as Markdown table lines (printed and written to the .md)."""
+    lines = [
+        "| n_l | N | paper run | riemann run | ratio | adaptive run | adaptive overhead "
+        "| paper kernel | riemann kernel | ratio | step_length kernel |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        run_ns, kern = r["run_ns_per_particle_step"], r["kernel_ns_per_particle"]
+        lines.append(
+            f"| {r['n_per_length']} | {r['particles']} | {run_ns['paper']:.1f} "
+            f"| {run_ns['riemann']:.1f} | {r['run_ratio_riemann_to_paper']:.3f} "
+            f"| {run_ns['riemann_adaptive']:.1f} "
+            f"| {r['adaptive_overhead_ns_per_particle_step']:+.1f} "
+            f"({100 * r['adaptive_overhead_fraction']:+.0f}%) "
+            f"| {kern['paper']:.1f} | {kern['riemann']:.1f} "
+            f"| {r['kernel_ratio_riemann_to_paper']:.3f} | {kern['step_length']:.1f} |"
+        )
+    return lines
+
+
+def run_scheme_comparison() -> None:
+    rows = [scheme_comparison(400, run_rounds=11), scheme_comparison(1600, run_rounds=5)]
+    title = (
+        f"sphshock schemes (zisis2013 to t = 0.35, one core): ns per particle-step, medians "
+        f"of interleaved repetitions; runs: solver.run, paper and riemann at dt = {FIXED_DT:g}, "
+        f"adaptive = riemann with numerics.dt = null (cfl 0.1, plus `step_length`); kernels: "
+        f"the pair loop alone on the t = {KERNEL_STATE_TIME} state (ns per particle per call); "
+        f"ratios and the overhead: medians of the ratios within each round"
+    )
+    table = schemes_table(rows)
+    print(title)
+    print("\n".join(table))
+    for r in rows:
+        steps = ", ".join(f"{k} {v}" for k, v in r["steps"].items())
+        share = (
+            r["kernel_ns_per_particle"]["step_length"] / r["run_ns_per_particle_step"]["riemann"]
+        )
+        print(
+            f"  n_l = {r['n_per_length']}: steps {steps}; {r['pairs']} pairs; step_length alone "
+            f"{100 * share:.0f}% of a fixed riemann step; riemann kernel within 1.1x of paper: "
+            f"{'yes' if r['kernel_ratio_riemann_to_paper'] <= 1.1 else 'NO'} (kernel), "
+            f"{'yes' if r['run_ratio_riemann_to_paper'] <= 1.1 else 'NO'} (run)"
+        )
+
+    RESULTS.mkdir(exist_ok=True)
+    date = time.strftime("%Y-%m-%d %H:%M:%S")
+    out = RESULTS / "solver_schemes.json"
+    out.write_text(json.dumps({"runs": rows, "date": date}, indent=2))
+    md = RESULTS / "solver_schemes.md"
+    md.write_text(
+        f"{title}\n\nMeasured {date}; `python benchmarks/bench_solver.py`.\n\n"
+        + "\n".join(table)
+        + "\n"
+    )
+    print(f"wrote {out} and {md}")
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--schemes-only", action="store_true", help="only the paper/riemann/adaptive comparison"
+    )
+    if not parser.parse_args().schemes_only:
+        solver_benchmark()
+    run_scheme_comparison()
+
+
+def solver_benchmark() -> None:
     with tempfile.TemporaryDirectory() as cold, tempfile.TemporaryDirectory() as shared:
         first = child_run(cold)[0]
         second = child_run(cold)[0]

@@ -260,6 +260,224 @@ def test_numba_equals_all_pairs_at_kappa_4_on_run_states(
         assert np.allclose(omega_numba, ref_omega, rtol=1e-12, atol=0), label
 
 
+# --- the riemann scheme against its all-pairs NumPy form (allpairs.riemann_rates) ---------
+
+# alpha_rho and alpha_u away from 1, so that a factor lost or doubled shows
+RIEMANN = dict(scheme="riemann", kappa=4.0, alpha_rho=0.7, alpha_u=0.8, eta=1.2)
+RIEMANN_SWITCHES = [(v, s, m) for v in (True, False) for s in (True, False) for m in (True, False)]
+RIEMANN_IDS = [f"h{int(v)}-visc{int(s)}-chi{int(m)}" for v, s, m in RIEMANN_SWITCHES]
+
+
+def layers_by_properties(rho0, Ca):
+    """A new layer wherever rho0 or Ca changes (the default of `evaluate_rates`)."""
+    return np.concatenate([[0], np.cumsum((np.diff(rho0) != 0) | (np.diff(Ca) != 0))])
+
+
+def layered_state(materials, n=30, seed=7, equal_mass=False):
+    """A random state of len(materials) layers of n particles, layer k of material
+    materials[k] = (rho0, Ca); two equal entries are two layers of one material. Particles
+    spaced equally (m = rho0 dx, h about equal across a density jump) or, with
+    `equal_mass`, dx = m/rho0 (h jumps as rho0 does)."""
+    rng = np.random.default_rng(seed)
+    rho0 = np.repeat([m[0] for m in materials], n)
+    Ca = np.repeat([m[1] for m in materials], n)
+    dx = 0.01 * (rho0.max() / rho0 if equal_mass else np.ones_like(rho0))
+    x = np.cumsum(dx * rng.uniform(0.7, 1.3, dx.size))
+    mass = 0.01 * rho0.max() * np.ones_like(x) if equal_mass else rho0 * np.gradient(x)
+    rho = rho0 * rng.uniform(0.7, 1.6, x.size)
+    u = rng.normal(0.0, 0.5, x.size)
+    return x, u, rho, mass, rho0, Ca, np.repeat(np.arange(len(materials)), n)
+
+
+def riemann_random_states():
+    """(label, state, particles) of the random states: the paper tests' mixed and layered
+    ones, density jumps 1:100 and 1:1000 across two layer boundaries (h about equal, or
+    jumping 100- and 1000-fold), and two adjacent layers of one material."""
+    states = []
+    for label, (x, u, rho, mass, rho0, Ca) in [
+        ("mixed", random_state()),
+        ("layered", random_state(n=90, seed=3, layered=True)),
+    ]:
+        states.append((label, x, u, rho, mass, rho0, Ca, layers_by_properties(rho0, Ca)))
+    for ratio in (100, 1000):
+        for equal_mass in (False, True):
+            light = (1.0 / ratio, 1.0)
+            state = layered_state([(1.0, 1.0), light, (1.0, 1.0)], equal_mass=equal_mass)
+            states.append((f"jump1:{ratio}{'-h' if equal_mass else ''}", *state))
+    states.append(("same-material", *layered_state([(1.0, 1.0), (1.0, 1.0), (0.5, 0.25)])))
+    out = []
+    for label, x, u, rho, mass, rho0, Ca, layer in states:
+        state = {"x": x, "u": u, "rho": rho, "h": 1.2 * mass / rho0}
+        out.append((label, state, SimpleNamespace(mass=mass, rho0=rho0, Ca=Ca, layer=layer)))
+    return out
+
+
+def numba_rates(state, particles, numerics, effects):
+    return evaluate_rates(
+        state["x"],
+        state["u"],
+        state["rho"],
+        particles.mass,
+        particles.rho0,
+        particles.Ca,
+        numerics,
+        effects,
+        h=state["h"],
+        layer=particles.layer,
+    )
+
+
+def riemann_disagreement(state, particles, numerics, effects):
+    """Numba against NumPy: the largest |difference| of each rate over its own round-off
+    scale sum_j |pair term|, and of Omega relative; and the NumPy rates."""
+    drho, du, omega = numba_rates(state, particles, numerics, effects)
+    rho_ij, u_ij, ref_omega, _ = allpairs.state_rates(
+        state, particles, numerics, effects, terms=True
+    )
+    ref_drho, ref_du = rho_ij.sum(axis=1), u_ij.sum(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):  # 0/0 where every term is 0
+        e_rho = np.nan_to_num(np.abs(drho - ref_drho) / np.abs(rho_ij).sum(axis=1), nan=0.0)
+        e_u = np.nan_to_num(np.abs(du - ref_du) / np.abs(u_ij).sum(axis=1), nan=0.0)
+    return e_rho.max(), e_u.max(), np.abs(omega / ref_omega - 1).max(), (ref_drho, ref_du)
+
+
+@pytest.fixture(scope="module")
+def riemann_run_states():
+    """States of riemann runs: the sandwich at t = 0.1 and a 1:1000 light layer
+    (hard-light-in-heavy, materials.beta.rho0 = 0.001) at t = 0.05."""
+    from sphshock.scene import load_scene
+    from sphshock.sph.effects import plan_effects
+    from sphshock.sph.solver import run
+
+    states = []
+    short = {"n_per_length": 100, "numerics.scheme": "riemann", "numerics.dt": None}
+    for name, overrides, t in [
+        ("zisis2013", {**short, "t_end": 0.1, "output_times": [0.1]}, 0.1),
+        (
+            "hard-light-in-heavy",
+            {**short, "t_end": 0.05, "output_times": [0.05], "materials.beta.rho0": 0.001},
+            0.05,
+        ),
+    ]:
+        scene = load_scene(name, overrides)
+        result = run(scene, plan_effects(scene), progress=False)
+        assert result.completed, result.failure
+        label = f"riemann-{name}@{t:g}"
+        states.append((label, result.states[result.times.index(t)], result.particles))
+    return states
+
+
+def flipped(effects, index):
+    switches = [effects.variable_h, effects.viscosity, effects.mass_flux]
+    switches[index] = not switches[index]
+    return plan(*switches)
+
+
+@pytest.mark.parametrize("variable_h, viscosity, mass_flux", RIEMANN_SWITCHES, ids=RIEMANN_IDS)
+def test_riemann_numba_equals_all_pairs_numpy_on_random_states(variable_h, viscosity, mass_flux):
+    """kappa = 4; chi from the layer index; Omega over volumes (riemann's default)."""
+    numerics = Numerics(**RIEMANN)
+    assert numerics.omega == "volume"
+    effects = plan(variable_h, viscosity, mass_flux)
+    for label, state, particles in riemann_random_states():
+        e_rho, e_u, e_omega, (ref_drho, ref_du) = riemann_disagreement(
+            state, particles, numerics, effects
+        )
+        # measured at most: mixed 3.3e-14 (Omega = 0.01 at one particle, whose round-off
+        # 3e-16 of 1 + sum carries into rho/Omega), the others 2.4e-15 (layered)
+        tol = 5e-14 if label == "mixed" else 4e-15
+        assert max(e_rho, e_u, e_omega) <= tol, (label, e_rho, e_u, e_omega)
+        # each switch that is on acts on every state (viscosity, chi across the boundaries)
+        for index in (1, 2):
+            other_drho, other_du, _, _ = allpairs.state_rates(
+                state, particles, numerics, flipped(effects, index)
+            )
+            change = max(np.abs(other_drho - ref_drho).max(), np.abs(other_du - ref_du).max())
+            assert change > 1e-6 * max(np.abs(ref_drho).max(), np.abs(ref_du).max()), label
+
+
+@pytest.mark.parametrize("runs", ["run_states", "riemann_run_states"])
+@pytest.mark.parametrize("variable_h, viscosity, mass_flux", RIEMANN_SWITCHES, ids=RIEMANN_IDS)
+def test_riemann_numba_equals_all_pairs_numpy_on_run_states(
+    request, runs, variable_h, viscosity, mass_flux
+):
+    """The paper tests' run states, and riemann runs' states (apart: a broken kernel that
+    makes the riemann runs fail leaves the comparison on the others), with the runs' layer
+    indices (in zisis2013 gamma|alpha are two layers of equal rho0 and Ca: chi acts there)."""
+    numerics = Numerics(**RIEMANN)
+    effects = plan(variable_h, viscosity, mass_flux)
+    for label, state, particles in request.getfixturevalue(runs):
+        e_rho, e_u, e_omega, _ = riemann_disagreement(state, particles, numerics, effects)
+        # measured at most 3.4e-15 (du, hard-light-in-heavy@0.05)
+        assert max(e_rho, e_u, e_omega) <= 5e-15, (label, e_rho, e_u, e_omega)
+
+
+@pytest.mark.parametrize("variable_h", [True, False])
+def test_riemann_pressure_jump_term_follows_the_layer_not_the_material(variable_h):
+    """Layers 0 | 1 | 2 of materials A | A | B: chi = 1 between layers 0 and 1 although their
+    material is one, so the rates differ from those of layers by material, and Numba
+    follows the layer index."""
+    label, state, particles = riemann_random_states()[-1]
+    assert label == "same-material"
+    numerics = Numerics(**RIEMANN)
+    effects = plan(variable_h, True, True)
+    e_rho, e_u, _, (ref_drho, ref_du) = riemann_disagreement(state, particles, numerics, effects)
+    # measured: 6.1e-16 and 8.8e-16 (variable h), 4.6e-16 and 4.9e-16 (fixed h)
+    assert e_rho <= 1.5e-15 and e_u <= 1.5e-15, (e_rho, e_u)
+    by_material = SimpleNamespace(
+        **{**vars(particles), "layer": layers_by_properties(particles.rho0, particles.Ca)}
+    )
+    assert by_material.layer.max() == 1
+    merged_drho, _, _, _ = allpairs.state_rates(state, by_material, numerics, effects)
+    drho, _, _ = numba_rates(state, particles, numerics, effects)
+    boundary = np.flatnonzero(np.diff(particles.layer) != 0)[0]  # the A|A boundary
+    near = slice(boundary - 2, boundary + 4)
+    scale = np.abs(ref_drho).max()
+    assert np.abs(merged_drho - ref_drho)[near].max() > 0.1 * scale  # chi acts at A|A
+    assert np.abs(drho - merged_drho)[near].max() > 0.1 * scale
+
+
+def test_riemann_rates_conserve_momentum():
+    """The pair force is antisymmetric: sum_i m_i Du_i/Dt = 0 to round-off, in Numba and
+    pair by pair in NumPy, on every random state with all switches on."""
+    numerics = Numerics(**RIEMANN)
+    for label, state, particles in riemann_random_states():
+        _, du, _ = numba_rates(state, particles, numerics, plan())
+        m = particles.mass
+        drift = abs(np.sum(m * du)) / np.sum(m * np.abs(du))
+        _, u_ij, _, _ = allpairs.state_rates(state, particles, numerics, plan(), terms=True)
+        force = m[:, None] * u_ij  # m_i (Du_i/Dt)_ij
+        pair_drift = np.abs(force + force.T).max() / np.abs(force).max()
+        # measured at most 4.9e-17 (mixed) and 2.2e-16 (same-material)
+        assert drift <= 1e-16 and pair_drift <= 4e-16, (label, drift, pair_drift)
+
+
+def test_riemann_in_one_material_without_chi_or_viscosity_is_eqs_13_and_14():
+    """Z_i = Z_j and chi = 0: u~ = (u_i + u_j)/2 and the pressure weights are 1, so the
+    rates are eqs. (13)-(14) of the paper's scheme with Omega over volumes (its mass flux
+    and viscosity off); chi = 0 either as one layer with mass_flux on, or two layers of the
+    material with mass_flux off. In Numba and in NumPy."""
+    x, u, rho, mass, rho0, Ca, _ = layered_state([(0.5, 0.25)] * 2, seed=11)
+    state = {"x": x, "u": u, "rho": rho, "h": 1.2 * mass / rho0}
+    paper_numerics = Numerics(kappa=4.0, eta=1.2, omega="volume")
+    one_layer = SimpleNamespace(mass=mass, rho0=rho0, Ca=Ca, layer=np.zeros(x.size, int))
+    two_layers = SimpleNamespace(**{**vars(one_layer), "layer": np.repeat([0, 1], x.size // 2)})
+    for variable_h in (True, False):
+        paper_effects = plan(variable_h, False, False)
+        paper = numba_rates(state, one_layer, paper_numerics, paper_effects)
+        ref_paper = allpairs.state_rates(state, one_layer, paper_numerics, paper_effects)
+        for particles, mass_flux in ((one_layer, True), (two_layers, False)):
+            effects = plan(variable_h, False, mass_flux)
+            riemann = numba_rates(state, particles, Numerics(**RIEMANN), effects)
+            ref = allpairs.state_rates(state, particles, Numerics(**RIEMANN), effects)
+            for got, want in ((riemann, paper), (ref, ref_paper)):
+                for k in (0, 1):  # drho, du
+                    error = np.abs(got[k] - want[k]).max() / np.abs(want[k]).max()
+                    # measured at most 2.3e-16 (du, fixed h), the same in Numba and NumPy
+                    assert error <= 4e-16, (variable_h, mass_flux, k, error)
+                assert np.array_equal(got[2], want[2])  # the same sum of Omega
+
+
 def test_switch_flags_take_exactly_the_named_switches():
     on = dict.fromkeys(kernels.SWITCHES, True)
     assert kernels.switch_flags(on) == (kernels.ON,) * len(kernels.SWITCHES)
