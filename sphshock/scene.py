@@ -61,8 +61,8 @@ SCHEMES = ("paper", "riemann")
 # What a scheme takes when the scene does not say: numerics.alpha_rho, numerics.omega and
 # the time step (`None`: fixed, cfl 0.1 on the initial state; a number: adaptive cfl).
 SCHEME_DEFAULTS = {
-    "paper": {"alpha_rho": 0.4, "omega": "mass", "adaptive_cfl": None},
-    "riemann": {"alpha_rho": 1.0, "omega": "volume", "adaptive_cfl": 0.1},
+    "paper": {"alpha_rho": 0.4, "beta": 2.0, "omega": "mass", "adaptive_cfl": None},
+    "riemann": {"alpha_rho": 1.0, "beta": 4.0, "omega": "volume", "adaptive_cfl": 0.1},
 }
 DEFAULT_SCHEME = "paper"
 
@@ -76,7 +76,12 @@ class Numerics(_Strict):
         "of `riemann` (default 0.4 for paper, 1 for riemann)",
     )
     alpha_u: float = Field(1.0, ge=0, description="viscosity strength, eq. (22)")
-    beta: float = Field(2.0, ge=0, description="signal-speed factor, eq. (21)")
+    beta: float = Field(
+        None,
+        ge=0,
+        description="signal-speed factor, eq. (21); in riemann the strong-shock growth of the "
+        "impedance (default 2 for paper, 4 for riemann)",
+    )
     eta: float = Field(1.2, gt=0, description="smoothing-length factor, eq. (11)")
     kappa: float = Field(4.0, gt=0, description="kernel support in units of h")
     dt: float | None = Field(None, gt=0, description="fixed time step")
@@ -90,12 +95,12 @@ class Numerics(_Strict):
     @model_validator(mode="before")
     @classmethod
     def _scheme_defaults(cls, data):
-        """alpha_rho and omega not given take the scheme's own (SCHEME_DEFAULTS)."""
+        """alpha_rho, beta and omega not given take the scheme's own (SCHEME_DEFAULTS)."""
         if isinstance(data, dict):
             scheme = data.get("scheme", DEFAULT_SCHEME)
             defaults = SCHEME_DEFAULTS.get(scheme, SCHEME_DEFAULTS[DEFAULT_SCHEME])
             data = {
-                **{k: defaults[k] for k in ("alpha_rho", "omega") if data.get(k) is None},
+                **{k: defaults[k] for k in ("alpha_rho", "beta", "omega") if data.get(k) is None},
                 **{k: v for k, v in data.items() if v is not None or k in ("dt", "cfl")},
             }
         return data

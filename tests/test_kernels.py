@@ -448,8 +448,9 @@ def test_riemann_rates_conserve_momentum():
         _, u_ij, _, _ = allpairs.state_rates(state, particles, numerics, plan(), terms=True)
         force = m[:, None] * u_ij  # m_i (Du_i/Dt)_ij
         pair_drift = np.abs(force + force.T).max() / np.abs(force).max()
-        # measured at most 4.9e-17 (mixed) and 2.2e-16 (same-material)
-        assert drift <= 1e-16 and pair_drift <= 4e-16, (label, drift, pair_drift)
+        # measured at most 4.9e-17 (Numba) and 4.3e-16 (NumPy pairs, layered: the strong-shock
+        # impedances y_i y_j/(y_i + y_j) of a pair are formed from y and y.T)
+        assert drift <= 1e-16 and pair_drift <= 5e-16, (label, drift, pair_drift)
 
 
 def test_riemann_in_one_material_without_chi_or_viscosity_is_eqs_13_and_14():

@@ -15,5 +15,5 @@ layers:
 n_per_length: 200
 t_end: 2.0
 output_times: [0.35, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]
-numerics: {alpha_u: 1.0, beta: 2.0, eta: 1.2, kappa: 4.0, cfl: 0.1}
+numerics: {alpha_u: 1.0, eta: 1.2, kappa: 4.0, cfl: 0.1}
 effects: {variable_h: on, viscosity: on, mass_flux: on}

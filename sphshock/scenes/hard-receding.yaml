@@ -15,5 +15,5 @@ layers:
 n_per_length: 200
 t_end: 0.35
 output_times: [0.1, 0.2, 0.35]
-numerics: {alpha_u: 1.0, beta: 2.0, eta: 1.2, kappa: 4.0, cfl: 0.1}
+numerics: {alpha_u: 1.0, eta: 1.2, kappa: 4.0, cfl: 0.1}
 effects: {variable_h: on, viscosity: on, mass_flux: on}

@@ -12,5 +12,5 @@ layers:                      # in order along x, half-open [x0, x1)
 n_per_length: 400
 t_end: 0.35
 output_times: [0.1, 0.2, 0.35]
-numerics: {scheme: paper, alpha_u: 1.0, beta: 2.0, eta: 1.2, kappa: 4.0, dt: 1.0e-4}
+numerics: {scheme: paper, alpha_u: 1.0, eta: 1.2, kappa: 4.0, dt: 1.0e-4}
 effects: {variable_h: on, viscosity: on, mass_flux: on}

@@ -86,6 +86,7 @@ def riemann_pair_terms(
     kappa=4.0,
     alpha_u=1.0,
     alpha_rho=1.0,
+    beta=2.0,
     variable_h=True,
     viscosity=True,
     mass_flux=True,
@@ -102,7 +103,8 @@ def riemann_pair_terms(
       (D rho_i/Dt)_ij = (rho_i/Omega_i) V_j 2 (u_i - u~_ij) g_i,
       (Du_i/Dt)_ij = -(V_i V_j/m_i) [(2/Z_s)(Z_j p_i g_i/Omega_i + Z_i p_j g'_j/Omega_j)
                                      + Pi_ij (g_i + g'_j)],
-      Pi_ij = -alpha_u (Z_i Z_j/Z_s) (u_i - u_j) r_ij,
+      Pi_ij = -alpha_u (Y_i Y_j/(Y_i + Y_j)) w_ij,  w_ij = (u_i - u_j) r_ij,
+      Y_k = Z_k + rho_k (beta/2) max(0, -w_ij) (grown for a strong shock),
     g_i = dW_ij(h_i)/dx_i, g'_j = dW_ij(h_j)/dx_i, r_ij = sign(x_i - x_j), V = m/rho;
     chi_ij = 1 when i and j lie in different layers (`layer`, the layer index of each
     particle: two adjacent layers of one material are still two) and `mass_flux` is on,
@@ -111,7 +113,8 @@ def riemann_pair_terms(
     """
     h = eta * mass / rho if variable_h else np.asarray(h, dtype=float)
     p = (rho - rho0) / Ca
-    z = rho0 / np.sqrt(Ca)
+    c = 1.0 / np.sqrt(Ca)
+    z = rho0 * c
     layer = np.asarray(layer)
     xij, inside, offdiag, w_hi, g_i, g_j = _pair_kernels(x, h, kappa)
     omega = _omega(xij, inside, w_hi, h, mass, rho, variable_h, omega_form)
@@ -129,7 +132,10 @@ def riemann_pair_terms(
     p_om = p / omega
     force = 2.0 / z_s * (z_j * p_om[:, None] * g_i + z_i * p_om[None, :] * g_j)
     if viscosity:
-        pi_ij = -alpha_u * z_i * z_j / z_s * (u[:, None] - u[None, :]) * r_ij
+        w_ij = (u[:, None] - u[None, :]) * r_ij
+        y = z[:, None] + 0.5 * beta * np.maximum(0.0, -w_ij) * rho[:, None]
+        y_i, y_j = y, y.T  # the shock impedance of i and of j for the pair (w_ij = w_ji)
+        pi_ij = -alpha_u * y_i * y_j / (y_i + y_j) * w_ij
         force = force + pi_ij * (g_i + g_j)
     du_ij = -(vol[:, None] * vol[None, :] / mass[:, None]) * force
     return np.where(offdiag, drho_ij, 0.0), np.where(offdiag, du_ij, 0.0), omega, h
@@ -161,6 +167,7 @@ def state_rates(state: dict, particles, numerics, plan, terms=False):
             kappa=numerics.kappa,
             alpha_u=numerics.alpha_u,
             alpha_rho=numerics.alpha_rho,
+            beta=numerics.beta,
             variable_h=plan.variable_h,
             viscosity=plan.viscosity,
             mass_flux=plan.mass_flux,

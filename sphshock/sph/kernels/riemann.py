@@ -18,7 +18,9 @@ def riemann_pair_rates(
     p_omega,
     impedance,
     layer,
+    sound,
     alpha_u,
+    beta,
     alpha_rho,
     pairs,
     drho,
@@ -32,13 +34,18 @@ def riemann_pair_rates(
     Zhang & Hu 2020), with Z = rho0 c fixed per material and Z_s = Z_i + Z_j:
       u~_ij  = (Z_i u_i + Z_j u_j)/Z_s - chi_ij alpha_rho r_ij (p_i - p_j)/Z_s,
       D rho_i/Dt = (rho_i/Omega_i) sum_j V_j 2 (u_i - u~_ij) dW_ij(h_i)/dx_i,
-      Pi_ij  = -alpha_u (Z_i Z_j/Z_s) w_ij,  w_ij = (u_i - u_j) r_ij  (every pair),
+      Pi_ij  = -alpha_u (Y_i Y_j/(Y_i + Y_j)) w_ij,  w_ij = (u_i - u_j) r_ij  (every pair),
+      Y_k    = Z_k + rho_k (beta/2) max(0, -w_ij),
       m_i Du_i/Dt = -sum_j V_i V_j [(2/Z_s)(Z_j p_i g_i/Omega_i + Z_i p_j g'_j/Omega_j)
                                     + Pi_ij (g_i + g'_j)],
     g_i = dW_ij(h_i)/dx_i, g'_j = dW_ij(h_j)/dx_i, chi_ij = 1 across a layer boundary (the
     pressure-jump term, `mass_flux`), Pi only with `viscosity`. Inside one material
     (Z_i = Z_j, chi = 0) the non-dissipative part is eqs. (13) and (14). The pair force is
     antisymmetric (momentum to round-off); u~ is the same for i and j.
+    Y is the acoustic Z of the note for sound and receding pairs; an approaching pair's grows
+    by rho (beta/2)|w|, the quadratic term of eq. (22)'s signal speed (21) (beta = 4 is the
+    scheme's default). Without it an impact at u = 3 c crosses particles within 30 steps:
+    the acoustic Z is the right impedance of a weak wave only (docs/scheme.md).
     Per particle (from `compute_rates`): 2/(h^3 sqrt(pi)), 1/rho, V = m/rho, rho/Omega and
     p/Omega; the kernel gradients of a pair as in `pair_rates` (for i < j: r_ij = -1).
     """
@@ -66,7 +73,12 @@ def riemann_pair_rates(
             drho[j] -= cont[j] * vol[i] * 2.0 * (u[j] - u_star) * dwj
             f = 2.0 * inv_zs * (z_j * p_omega[i] * dwi + z_i * p_omega[j] * dwj)
             if len(viscosity):
-                f -= alpha_u * z_i * z_j * inv_zs * (u[j] - u[i]) * (dwi + dwj)
+                w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
+                # the impedances of an approaching pair, grown for a strong shock
+                grow = 0.5 * beta * max(0.0, -w)
+                zs_i = z_i + grow / inv_rho[i]
+                zs_j = z_j + grow / inv_rho[j]
+                f -= alpha_u * zs_i * zs_j / (zs_i + zs_j) * w * (dwi + dwj)
             du_i -= vol[j] * inv_rho[i] * f
             du[j] += vol[i] * inv_rho[j] * f
         drho[i] += drho_i
