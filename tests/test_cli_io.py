@@ -135,7 +135,7 @@ def test_plan_prints_effects_time_step_waves_and_cost(capsys):
     for words in (
         "effects:",
         "variable_h",
-        "time step: dt = 0.0001",
+        "time step: fixed: dt = 0.0001",
         "CFL limit (20)",
         "outputs at t = 0, 0.1, 0.2, 0.35",
         "predicted waves and plateaus at t = 0.1",

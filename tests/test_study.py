@@ -85,6 +85,7 @@ def test_paths_name_their_parameters_and_read_back(study):
         "n_per_length": "200",
         "Ca_ratio": "0.25",
         "impedance_ratio": "1.0",
+        "scheme": "paper",
         "mass_flux_form": "paper",
         "alpha_rho": "0.40",
     }
@@ -92,6 +93,38 @@ def test_paths_name_their_parameters_and_read_back(study):
         study.case_from_wildcards(wild)
     with pytest.raises(StudyError, match="mass_flux_form~riemann: unknown form"):
         study.case_from_wildcards(wild | {"alpha_rho": "0.4", "mass_flux_form": "riemann"})
+
+
+def test_scheme_axis_names_the_path_and_sets_scheme_and_time_step(study):
+    """A riemann case steps adaptively (time_step.adaptive); a paper case keeps the fixed step
+    cfl x (20) of its initial state, the same dt as before the axis existed (1e-4 at n = 400
+    for zisis2013); riemann takes only the form paper; an unknown scheme in a path is refused."""
+    riemann = st.Case("sandwich", 400, 0.25, 1.0, 1.0, scheme="riemann")
+    assert "/scheme~riemann/mass_flux_form~paper/alpha_rho~1.0" in riemann.run_path
+    scene = study.scene(riemann)
+    assert scene.numerics.scheme == "riemann" and scene.numerics.adaptive_cfl == 0.1
+    paper = study.scene(st.Case("sandwich", 400, 0.25, 1.0, 0.4))
+    assert paper.numerics.scheme == "paper" and paper.numerics.adaptive_cfl is None
+    assert paper.numerics.dt == pytest.approx(1e-4, rel=1e-12)
+    grid = {
+        "name": "g",
+        "layout": ["sandwich"],
+        "Ca_ratio": [0.25],
+        "alpha_rho": [1.0],
+        "n_per_length": [200],
+        "scheme": ["paper", "riemann"],
+        "mass_flux_form": ["paper", "volume"],
+    }
+    both = st.Study({**study.config, "grids": [grid]})
+    assert sorted((c.scheme, c.mass_flux_form) for c in both.cases) == [
+        ("paper", "paper"),
+        ("paper", "volume"),
+        ("riemann", "paper"),
+    ]
+    wild = st.parse_stem(riemann.run_path) | {"n_per_length": "400", "scheme": "godunov"}
+    wild = {k: str(v) for k, v in wild.items()}
+    with pytest.raises(StudyError, match="scheme~godunov: unknown scheme"):
+        study.case_from_wildcards(wild)
 
 
 def test_mass_flux_form_axis_sets_the_scene_and_names_the_path(study):
@@ -106,7 +139,9 @@ def test_paper_case_becomes_the_paper_scene(study):
     overrides = study.overrides(case)
     assert overrides["materials.beta.Ca"] == 0.25
     assert overrides["materials.beta.rho0"] == 0.5
-    assert overrides["numerics.dt"] is None and overrides["numerics.cfl"] == 0.1
+    # a fixed step, cfl 0.1 times the limit (20) of the initial state: the paper's 1e-4
+    assert overrides["numerics.cfl"] is None
+    assert overrides["numerics.dt"] == pytest.approx(1e-4, rel=1e-12)
     scene = study.scene(case)
     builtin = load_scene("zisis2013")
     assert scene.materials == builtin.materials and scene.layers == builtin.layers
@@ -298,6 +333,7 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
         n_per_length=100,
         Ca_ratio=0.25,
         impedance_ratio=1.0,
+        scheme="paper",
         mass_flux_form="paper",
     )
     # error measures keep alpha_rho (even where they do not vary with it); descriptions
@@ -312,6 +348,7 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
         n_per_length=100,
         Ca_ratio=4.0,
         impedance_ratio=1.0,
+        scheme="paper",
         mass_flux_form="paper",
         alpha_rho=0.4,
     )
@@ -334,8 +371,9 @@ def test_summary_has_the_grid_axes_as_dimensions(fake_cases, tmp_path):
     sm.write_summary(ds, tmp_path / "s.nc")
     with xr.open_dataset(tmp_path / "s.nc", engine="netcdf4") as back:
         back.load()
-    physics = {k: v for k, v in point.items() if k != "mass_flux_form"}
-    assert "mass_flux_form" not in back["label"].dims  # the exact solution's, like alpha_rho
+    physics = {k: v for k, v in point.items() if k not in ("mass_flux_form", "scheme")}
+    # the exact solution's, like alpha_rho
+    assert "mass_flux_form" not in back["label"].dims and "scheme" not in back["label"].dims
     assert back["label"].sel({**physics, "time": 0.1, "plateau": 2}).item() == "interface 2"
     assert back["oscillation"].sel({**point, "alpha_rho": 0.0, "time": 0.1, "plateau": 2}) == 0.05
 

@@ -392,7 +392,7 @@ def test_one_case_is_rebuilt_by_its_path(sweep):
     work, _ = sweep
     target = (
         "results/runs/layout~stack/n_per_length~100/Ca_ratio~4.0/impedance_ratio~1.0/"
-        "mass_flux_form~paper/alpha_rho~0.4.nc"
+        "scheme~paper/mass_flux_form~paper/alpha_rho~0.4.nc"
     )
     (work / target).unlink()
     _, output = snakemake(work, target, "-j1", *TEST_CONFIG, env=env_with(work.parent / "src"))
@@ -430,7 +430,7 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep, tmp_path):
     work, _ = sweep
     target = (
         "results/runs/layout~stack/n_per_length~100/Ca_ratio~0.25/impedance_ratio~1.0/"
-        "mass_flux_form~paper/alpha_rho~0.0.nc"
+        "scheme~paper/mass_flux_form~paper/alpha_rho~0.0.nc"
     )
     (work / target).unlink()
     mark = tmp_path / "written"

@@ -241,6 +241,7 @@ def parse_stem(path: str | Path) -> dict:
         "n_per_length": int(values["n_per_length"]),
         **{axis: float(values[axis]) for axis in FLOAT_AXES},
         "mass_flux_form": values["mass_flux_form"],
+        "scheme": values["scheme"],
     }
 
 
