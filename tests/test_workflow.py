@@ -249,10 +249,12 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
         n_per_length=100,
         Ca_ratio=0.25,
         impedance_ratio=1.0,
+        scheme="paper",
         mass_flux_form="paper",
         alpha_rho=0.4,
     )
     assert int(bad["completed"]) == 0 and ds.attrs["n_unstable"] >= 1
+    assert bad["outcome"].item() == "unstable"
     assert bad["failure_criterion"].item() and float(bad["failure_time"]) < 0.1
     assert (ds["completed"].sel(layout="sandwich", n_per_length=200) == 1).any()
     assert np.nanmax(ds["max_momentum_change"].values) < 1e-12
@@ -280,7 +282,7 @@ def test_csv_and_figures_and_report(sweep):
     work, _ = sweep
     table = (work / "results" / "summary.csv").read_text().splitlines()
     assert table[0].startswith(
-        "layout,n_per_length,Ca_ratio,impedance_ratio,mass_flux_form,alpha_rho"
+        "layout,n_per_length,Ca_ratio,impedance_ratio,scheme,mass_flux_form,alpha_rho"
     )
     assert len(table) > len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
     pngs = sorted((work / "results" / "figures").rglob("*.png"))
