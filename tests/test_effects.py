@@ -4,6 +4,7 @@ changes nothing beyond its coefficient; the output records the effects used."""
 import json
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from sphshock.cli import main
@@ -87,3 +88,23 @@ def test_effects_and_reasons_are_in_the_output(tmp_path):
         "on": False,
         "reason": "auto: no material interface with a jump in rho0 or Ca",
     }
+
+
+@pytest.mark.parametrize(
+    "scene, overrides, advised",
+    [
+        ("zisis2013", [], False),  # density ratio 2, Ca ratio 4: the paper's scheme holds it
+        ("hard-light-in-heavy", ["materials.beta.rho0=0.1"], False),  # 1:10 holds
+        ("hard-light-in-heavy", ["materials.beta.rho0=0.05"], True),  # 1:20 does not
+        ("hard-ca-ratio", ["materials.beta.Ca=100"], True),  # a layer beside a 100x softer one
+        ("hard-ca-ratio", ["materials.beta.Ca=50"], False),
+        ("hard-light-in-heavy", ["numerics.scheme=riemann"], False),  # already riemann
+    ],
+)
+def test_plan_advises_riemann_beyond_the_paper_schemes_limits(scene, overrides, advised):
+    """The limits of the stability map: a density contrast above 10 or a Ca contrast of 100."""
+    plan = plan_effects(load_scene(scene, overrides))
+    assert bool(plan.scheme_advice) == advised, plan.scheme_advice
+    if advised:
+        assert "numerics.scheme=riemann" in plan.scheme_advice
+        assert "advice:" in plan.summary() and "alpha|beta" in plan.scheme_advice
