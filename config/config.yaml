@@ -106,6 +106,12 @@ accuracy:
       alpha_rho: [0.0, 0.2, 0.4]
       # 6400 adds ~450 s of CPU time (9 runs of ~50 s) and one more point per curve
       n_per_length: [100, 200, 400, 800, 1600, 3200]
+    - name: accuracy-riemann            # the riemann scheme's own scenes ("sandwich, riemann")
+      layout: [sandwich, bilayer, homogeneous]
+      Ca_ratio: [0.25]
+      scheme: [riemann]
+      alpha_rho: [1.0]
+      n_per_length: [100, 200, 400, 800, 1600, 3200]
   variable: rho               # errors of rho (or p, u)
   target: plateau_mean        # the error of the cheapest-setting table
   thresholds: [0.01, 0.005, 0.001]

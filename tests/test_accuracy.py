@@ -175,9 +175,11 @@ def test_shipped_accuracy_block_expands_to_its_grid(accuracy_study):
     grid = block["grids"][0]
     assert {"sandwich", "bilayer", "homogeneous"} <= set(accuracy_study.scenes)
     assert {100, 200, 400, 800, 1600, 3200} <= set(grid["n_per_length"])
-    assert len(accuracy_study.cases) == (
-        len(grid["layout"]) * len(grid["n_per_length"]) * len(grid["alpha_rho"])
+    assert len(accuracy_study.cases) == sum(
+        len(g["layout"]) * len(g["n_per_length"]) * len(g["alpha_rho"]) for g in block["grids"]
     )
+    # the riemann scheme's scenes beside the paper's
+    assert {c.scheme for c in accuracy_study.cases} == {"paper", "riemann"}
     # the runs are ordinary case paths of the main study (the simulate rule makes them)
     main = st.Study(copy.deepcopy(CONFIG), workdir=ROOT)
     for case in accuracy_study.cases[::7]:
@@ -238,7 +240,9 @@ def test_a_layout_with_two_material_pairs_is_refused():
         }
     ]
     config["accuracy"].pop("effects")
-    with pytest.raises(StudyError, match="layout sandwich has 2 values of Ca_ratio"):
+    with pytest.raises(
+        StudyError, match="layout sandwich \\(paper scheme\\) has 2 values of Ca_ratio"
+    ):
         ac.AccuracyStudy(config, workdir=ROOT)
 
 

@@ -44,8 +44,16 @@ from sphshock.scene import SceneError
 from .grid import AXES, Case, Study, StudyError, digest, override_arguments, write_table
 from .summary import CASE_VARIABLES
 
-# the axes along a curve; every other axis of a case has one value per scene (layout)
+# the axes along a curve; every other axis of a case has one value per scene (a layout and
+# a scheme: "sandwich" for the paper's, "sandwich, riemann" for the riemann scheme's)
 CURVE_AXES = ("n_per_length", "alpha_rho")
+SCENE_AXES = ("layout", "scheme")
+
+
+def scene_key(layout: str, scheme: str) -> str:
+    """The name of an accuracy scene: the layout, with the scheme unless it is the paper's."""
+    return layout if scheme == "paper" else f"{layout}, {scheme}"
+
 
 SWITCHES = ("variable_h", "viscosity", "mass_flux")
 BASELINE = "none"  # the effect run with every switch of the study on
@@ -81,8 +89,8 @@ COST_VARIABLES = {
 
 
 def fixed_axes() -> list[str]:
-    """The case axes other than the layout and the curve axes."""
-    return [a for a in AXES if a != "layout" and a not in CURVE_AXES]
+    """The case axes other than those of the scene (layout, scheme) and the curves."""
+    return [a for a in AXES if a not in SCENE_AXES and a not in CURVE_AXES]
 
 
 # --- the study --------------------------------------------------------------------------
@@ -133,13 +141,14 @@ class AccuracyStudy(Study):
         super().__init__({**config, "grids": config["accuracy"]["grids"]}, workdir)
         self.block = self.config["accuracy"]  # with the schema's defaults
         problems = []
-        for layout in self.scenes:
+        for layout, scheme in sorted({(c.layout, c.scheme) for c in self.cases}):
             for axis in fixed_axes():
-                values = {getattr(c, axis) for c in self.select(layout=layout)}
+                chosen = self.select(layout=layout, scheme=scheme)
+                values = {getattr(c, axis) for c in chosen}
                 if len(values) > 1:
                     problems.append(
-                        f"accuracy.grids: layout {layout} has {len(values)} values of "
-                        f"{axis}; give it one (define another layout for another)"
+                        f"accuracy.grids: layout {layout} ({scheme} scheme) has {len(values)} "
+                        f"values of {axis}; give it one (define another layout for another)"
                     )
         effects = self.block.get("effects")
         if effects and effects["layout"] not in self.scenes:
@@ -167,9 +176,9 @@ class AccuracyStudy(Study):
         used = {c.layout for c in self.cases}
         return [name for name in self.layouts if name in used]
 
-    def fixed_values(self, layout: str) -> dict:
+    def fixed_values(self, layout: str, scheme: str = "paper") -> dict:
         """The values of the axes that do not vary along a curve (Ca ratio, ...)."""
-        case = self.select(layout=layout)[0]
+        case = self.select(layout=layout, scheme=scheme)[0]
         return {axis: getattr(case, axis) for axis in fixed_axes()}
 
     # --- the effect runs ---------------------------------------------------------------

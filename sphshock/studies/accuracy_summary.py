@@ -20,7 +20,15 @@ from sphshock.analysis.work_precision import (
 )
 from sphshock.io import read_netcdf
 
-from .accuracy import BASELINE, COST_VARIABLES, CURVE_AXES, MEASURES, SWITCHES, fixed_axes
+from .accuracy import (
+    BASELINE,
+    COST_VARIABLES,
+    CURVE_AXES,
+    MEASURES,
+    SWITCHES,
+    fixed_axes,
+    scene_key,
+)
 from .grid import FLOAT_AXES, StudyError
 from .summary import (
     COORDINATES,
@@ -39,33 +47,36 @@ def measure_variable(measure: str, variable: str = "rho") -> str:
 
 
 def scene_points(cases: pd.DataFrame) -> dict:
-    """Each layout of a case table and its values of the fixed axes (one per layout)."""
+    """Each scene (layout and scheme, `scene_key`) of a case table: its layout, scheme and
+    values of the fixed axes (one per scene)."""
     out = {}
-    for layout, rows in cases.groupby("layout", sort=False):
-        point = {}
+    if "scheme" not in cases:
+        cases = cases.assign(scheme="paper")
+    for (layout, scheme), rows in cases.groupby(["layout", "scheme"], sort=False):
+        point = {"layout": layout, "scheme": scheme}
         for axis in fixed_axes():
             values = rows[axis].drop_duplicates().tolist()
             if len(values) != 1:
                 raise StudyError(
-                    f"layout {layout}: {len(values)} values of {axis} in the case "
-                    "table; a scene of the accuracy study has one"
+                    f"layout {layout} ({scheme} scheme): {len(values)} values of {axis} in "
+                    "the case table; a scene of the accuracy study has one"
                 )
             point[axis] = float(values[0]) if axis in FLOAT_AXES else values[0]
-        out[str(layout)] = point
+        out[scene_key(str(layout), str(scheme))] = point
     return out
 
 
 def curves(summary: xr.Dataset, points: dict, variable: str = "rho") -> xr.Dataset:
-    """Per scene (layout), alpha_rho and n_per_length: errors and cost of each case.
+    """Per scene (layout and scheme), alpha_rho and n_per_length: errors and cost of each case.
 
     `summary` is `sphshock.studies.summary.build_summary`'s dataset of the accuracy cases; `points`
-    maps each layout to its values of the other axes (`scene_points`). Errors of runs that
-    did not complete are NaN (they stopped before the last output time).
+    maps each scene to its layout, scheme and values of the other axes (`scene_points`).
+    Errors of runs that did not complete are NaN (they stopped before the last output time).
     """
     scenes = list(points)
     out = []
-    for layout in scenes:
-        point = {"layout": layout, **points[layout]}
+    for scene in scenes:
+        point = {k: v for k, v in points[scene].items() if k in summary.dims}
         part = summary[[n for n in COST_VARIABLES if n in summary]].sel(point)
         done = part["completed"] == 1
         errors = []
@@ -449,7 +460,8 @@ def finish(
         units="",
     )
     coords = {
-        "scene": "layout of the workflow config (its scene and layers)",
+        "scene": "layout of the workflow config (its scene and layers), with the scheme unless "
+        "it is the paper's",
         "alpha_rho": "strength alpha_rho of the dissipative mass flux, eq. (23)",
         "n_per_length": "particles per unit length, eq. (18)",
         "variant": "variant of the effect study's scene (its overrides in the config)",
