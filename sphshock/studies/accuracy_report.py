@@ -48,9 +48,10 @@ def text_report(ds: xr.Dataset) -> str:
         rows.append((str(scene), cells))
     heads = [f"error <= {_pct(t)}" for t in thresholds]
     width = max(len(c) for c in heads + [c for _, cells in rows for c in cells]) + 3
-    lines.append(f"{'scene':<13}" + "".join(f"{h:<{width}}" for h in heads).rstrip())
+    name = max([len("scene"), *(len(scene) for scene, _ in rows)]) + 2
+    lines.append(f"{'scene':<{name}}" + "".join(f"{h:<{width}}" for h in heads).rstrip())
     for scene, cells in rows:
-        lines.append(f"{scene:<13}" + "".join(f"{c:<{width}}" for c in cells).rstrip())
+        lines.append(f"{scene:<{name}}" + "".join(f"{c:<{width}}" for c in cells).rstrip())
     best = {}
     for scene in ds["scene"].values:
         err = ds["error"].sel(scene=scene, measure=target)
@@ -73,20 +74,22 @@ def text_report(ds: xr.Dataset) -> str:
         "exponent e (time ~ n^e: solver wall, solver CPU, whole job)"
     )
     lines.append(
-        f"{'scene':<13}{'a_rho':>6}"
+        f"{'scene':<{name}}{'a_rho':>6}"
         + "".join(f"{m:>14}" for m in measures)
         + f"{'e wall':>10}{'e CPU':>7}{'e job':>7}"
     )
     for scene in ds["scene"].values:
         for alpha in ds["alpha_rho"].values:
             point = ds.sel(scene=scene, alpha_rho=alpha)
+            if not np.isfinite(point["error"].values).any():
+                continue  # a strength this scene was not run at (riemann: its own alpha_rho)
             orders = "".join(
                 f"{float(point['convergence_order'].sel(measure=m)):>9.2f}"
                 f"±{float(point['convergence_order_stderr'].sel(measure=m)):<4.2f}"
                 for m in measures
             )
             lines.append(
-                f"{str(scene):<13}{float(alpha):>6g}{orders}"
+                f"{str(scene):<{name}}{float(alpha):>6g}{orders}"
                 + "".join(
                     f"{float(point[f'cost_exponent_{name}']):>{w}.2f}"
                     for name, w in (
