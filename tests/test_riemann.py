@@ -238,9 +238,12 @@ def strong_impact(u, n=200):
     )
 
 
-def test_strongest_impact_stops_at_the_release_from_the_free_end():
-    """The limit as it is: at u = 10 (27x) the run holds the shock through the target and
-    stops when it reaches the free end (t = 0.116) and the release from 27x begins."""
+def test_strongest_impact_stops_at_the_impact_contact():
+    """The limit as it is: at u = 10 (27x) the run holds the shock through the target, then
+    rho < 0 at the gamma|alpha layer boundary (t = 0.116): the pressure-jump term divides a
+    pressure jump of the 27x compressed matter by Z = rho0 c, 27x its impedance rho c there.
+    Without that term the run goes on to t = 0.180 and fails at the projectile's free end,
+    in its release (docs/scheme.md)."""
     result = strong_impact(10.0)
     assert not result.completed and result.failure["status"] == "unstable"
     assert 0.11 < result.failure["time"] < 0.12  # measured 0.1163
