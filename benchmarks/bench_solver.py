@@ -152,10 +152,10 @@ def _loop_riemann_pair_rates(reps, args, flags):
 
 
 @njit
-def _loop_step_length(reps, u, h, sound, du, pairs, cfl):
+def _loop_step_length(reps, u, h, sound, du, pairs, cfl, approach):
     smallest = np.inf
     for _ in range(reps):
-        smallest = min(smallest, step_length(u, h, sound, du, pairs, cfl))
+        smallest = min(smallest, step_length(u, h, sound, du, pairs, cfl, approach))
     return smallest
 
 
@@ -220,7 +220,9 @@ def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, d
         "paper": timed(lambda: _loop_pair_rates(reps, p_args, p_flags)),
         "riemann": timed(lambda: _loop_riemann_pair_rates(reps, r_args, r_flags)),
         "step_length": timed(
-            lambda: _loop_step_length(reps, u, h, state.sound, state.du, state.pairs, 0.1)
+            lambda: _loop_step_length(
+                reps, u, h, state.sound, state.du, state.pairs, 0.1, state.work[11]
+            )
         ),
     }
     facts = {

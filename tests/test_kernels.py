@@ -241,17 +241,7 @@ def test_numba_equals_all_pairs_at_kappa_4_on_run_states(
     for label, state, particles in run_states:
         h_ratio = state["h"].max() / state["h"].min()
         assert h_ratio > 1.5 or not variable_h, (label, h_ratio)
-        drho, du, omega_numba = evaluate_rates(
-            state["x"],
-            state["u"],
-            state["rho"],
-            particles.mass,
-            particles.rho0,
-            particles.Ca,
-            numerics,
-            effects,
-            h=state["h"],
-        )
+        drho, du, omega_numba = numba_rates(state, particles, numerics, effects)
         ref_drho, ref_du, ref_omega, _ = allpairs.state_rates(state, particles, numerics, effects)
         scale_rho = np.abs(ref_drho).max() or 1.0
         scale_u = np.abs(ref_du).max() or 1.0

@@ -153,48 +153,32 @@ def state_rates(state: dict, particles, numerics, plan, terms=False):
     effects plan, by numerics.scheme (`rates` or `riemann_rates`; the riemann scheme reads
     particles.layer and ignores the plan's mass-flux form): what `kernels.compute_rates`
     evaluates on the same state. `terms`: for riemann, the pair terms instead."""
-    if numerics.scheme == "riemann":
-        riemann = riemann_pair_terms if terms else riemann_rates
-        return riemann(
-            state["x"],
-            state["u"],
-            state["rho"],
-            particles.mass,
-            particles.rho0,
-            particles.Ca,
-            particles.layer,
-            eta=numerics.eta,
-            kappa=numerics.kappa,
-            alpha_u=numerics.alpha_u,
-            alpha_rho=numerics.alpha_rho,
-            beta=numerics.beta,
-            variable_h=plan.variable_h,
-            viscosity=plan.viscosity,
-            mass_flux=plan.mass_flux,
-            h=state["h"],
-            omega_form=numerics.omega,
-        )
-    if terms:
-        raise ValueError("pair terms are given for the riemann scheme only")
-    return rates(
+    state_args = (
         state["x"],
         state["u"],
         state["rho"],
         particles.mass,
         particles.rho0,
         particles.Ca,
-        eta=numerics.eta,
-        kappa=numerics.kappa,
-        alpha_u=numerics.alpha_u,
-        beta=numerics.beta,
-        alpha_rho=numerics.alpha_rho,
-        variable_h=plan.variable_h,
-        viscosity=plan.viscosity,
-        mass_flux=plan.mass_flux,
-        h=state["h"],
-        mass_flux_form=plan.mass_flux_form,
-        omega_form=numerics.omega,
     )
+    settings = {
+        "eta": numerics.eta,
+        "kappa": numerics.kappa,
+        "alpha_u": numerics.alpha_u,
+        "alpha_rho": numerics.alpha_rho,
+        "beta": numerics.beta,
+        "variable_h": plan.variable_h,
+        "viscosity": plan.viscosity,
+        "mass_flux": plan.mass_flux,
+        "h": state["h"],
+        "omega_form": numerics.omega,
+    }
+    if numerics.scheme == "riemann":
+        riemann = riemann_pair_terms if terms else riemann_rates
+        return riemann(*state_args, particles.layer, **settings)
+    if terms:
+        raise ValueError("pair terms are given for the riemann scheme only")
+    return rates(*state_args, mass_flux_form=plan.mass_flux_form, **settings)
 
 
 def _pair_kernels(x, h, kappa):

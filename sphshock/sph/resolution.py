@@ -89,7 +89,7 @@ def thin_layers(state: dict, particles, scene) -> list[dict]:
 
 
 def under_resolved(state: dict, particles, scene, t: float, step: int) -> dict | None:
-    """The run's stop record when a layer is under-resolved in `state`, else None."""
+    """The under-resolved flag of a run when a layer is too thin in `state`, else None."""
     thin = thin_layers(state, particles, scene)
     if not thin:
         return None

@@ -55,8 +55,9 @@ def switch_flags(switches: dict) -> tuple:
 
 
 def new_work_arrays(n: int) -> tuple:
-    """The per-particle work arrays of `compute_rates`, for n particles."""
-    return tuple(np.zeros(n) for _ in range(11))
+    """The per-particle work arrays of `compute_rates` (11) and `step_length` (1), for n
+    particles."""
+    return tuple(np.zeros(n) for _ in range(12))
 
 
 @njit(cache=True, error_model="numpy")
@@ -102,7 +103,7 @@ def compute_rates(
     `impedance` (Z = rho0 c per particle) and `layer` (its layer index) are read only then.
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
-    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, distance = work
+    p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, distance, _ = work
     n = x.size
     for i in range(n):
         if len(variable_h):
@@ -210,14 +211,15 @@ def state_is_valid(x, rho, u, h):
 
 
 @njit(cache=True, error_model="numpy")
-def step_length(u, h, sound, du, pairs, cfl):
+def step_length(u, h, sound, du, pairs, cfl, approach):
     """The time step of eq. (20) on the current state: cfl times the smallest of
     h_i/(c_i + v_i), v_i the fastest approach of particle i to a neighbour (the u_impact
     of eq. 20, now local and current), and the force criterion sqrt(h_i/|du_i/dt|)
     (Monaghan 1992)."""
     pair_start, pair_j, _, _, _, _, _ = pairs
     n = u.size
-    approach = np.zeros(n)
+    for i in range(n):
+        approach[i] = 0.0
     for i in range(n):
         for k in range(pair_start[i], pair_start[i + 1]):
             j = pair_j[k]
@@ -335,7 +337,7 @@ def advance(
         if npairs < 0:
             return step, -1, -1, t, dt_prev
         if cfl > 0.0:
-            dt = step_length(u, h, sound, du, pairs, cfl)
+            dt = step_length(u, h, sound, du, pairs, cfl, work[11])
             remaining = t_out - t
             if dt >= remaining:
                 dt = remaining
