@@ -28,6 +28,9 @@ def one_form(ds: xr.Dataset, form: str = "paper", scheme: str = "paper") -> xr.D
                 )
             want = have[0]
         ds = ds.sel({axis: want}, drop=True)
+    if "completed" in ds and "alpha_rho" in ds.dims:
+        # strengths only the other schemes ran (riemann's 1) would be empty columns
+        ds = ds.dropna("alpha_rho", how="all", subset=["completed"])
     return ds
 
 
