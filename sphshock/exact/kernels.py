@@ -18,7 +18,7 @@ EPS = 2.220446049250313e-16
 STATUS_OK, STATUS_CAVITATION, STATUS_NO_CONVERGENCE, STATUS_BAD_STATE = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def wave_curve(p, Ca, c, rho_s, p_s):
     """Toro's f_K(p) and its derivative for one side of a Riemann problem.
 
@@ -40,7 +40,7 @@ def wave_curve(p, Ca, c, rho_s, p_s):
     return f, df
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor):
     """`star_state` with the pressures and sound speeds of both sides given."""
     du = uR - uL
@@ -101,7 +101,7 @@ def _star_core(rho0L, CaL, cL, rhoL, pL, uL, rho0R, CaR, cR, rhoR, pR, uR, floor
     return p, np.nan, STATUS_NO_CONVERGENCE, 100
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def star_state(rho0L, CaL, rhoL, uL, rho0R, CaR, rhoR, uR, floor):
     """Star pressure and velocity of the two-material Riemann problem (bracketed Newton).
 
@@ -129,7 +129,7 @@ def star_state(rho0L, CaL, rhoL, uL, rho0R, CaR, rhoR, uR, floor):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _mass_flux(p_star, Ca, c, rho_s, p_s):
     """Lagrangian speed (mass flux) of the wave on one side: c sqrt(rho_s rho*) for a
     shock, rho_s c for the head of a rarefaction."""
@@ -138,7 +138,7 @@ def _mass_flux(p_star, Ca, c, rho_s, p_s):
     return rho_s * c
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, dt_init):
     """First-order Lagrangian Godunov scheme for the layered 1D problem.
 
@@ -292,7 +292,7 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, out_times, cfl, floor, 
     return out_rho, out_u, out_p, out_xl, out_xr, out_open, STATUS_OK, steps, -1, t
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def plateau_runs(rho, u, p, tol_rho, tol_u, tol_p, min_cells):
     """Runs [start, end) of cells whose rho, u, p each vary by less than the tolerances
     (rho relative, u and p absolute), at least min_cells long. Greedy from the left."""

@@ -12,7 +12,7 @@ SQRT_PI = math.sqrt(math.pi)
 INV_SQRT_PI = 1.0 / SQRT_PI
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def gaussian(r, h):
     """W(r, h) = exp(-(r/h)^2) / (h sqrt(pi)), eq. (17)."""
     q = r / h
@@ -38,7 +38,7 @@ def new_pair_buffers(n: int, capacity: int) -> tuple:
     )
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def exp_neg(q2, out, scratch, count):
     """out[k] = exp(-q2[k]) for k < count, within 2 ulp of libm, as a loop that LLVM
     vectorises (libm's exp is one call per value). q2 >= 0; beyond q2 = 700 the value stays
@@ -57,7 +57,7 @@ def exp_neg(q2, out, scratch, count):
         out[k] *= scale[k]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h):
     """All pairs i < j with |x_i - x_j| < kappa * max(h_i, h_j), their exponentials, Omega.
 

@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
     """Renormalised SPH gradient of p (Antuono et al. 2010), for delta-SPH:
     grad p_i = sum_j (p_j - p_i) dW_ij/dx_i V_j / sum_j (x_j - x_i) dW_ij/dx_i V_j,
@@ -32,7 +32,7 @@ def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
         grad_p[i] = grad_p[i] / renorm[i] if renorm[i] > 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def pair_rates(
     x,
     u,
@@ -134,7 +134,7 @@ def pair_rates(
         du[i] += du_i
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance, drho):
     """The `volume` form: D rho_i/Dt += f_i alpha_rho (c_i/h_i) (m_i/V_i - rho_i).
 

@@ -6,7 +6,7 @@ The design and its sources are in docs/scheme.md (and ../shared/notes/riemann-sp
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def riemann_pair_rates(
     x,
     u,

@@ -60,7 +60,7 @@ def new_work_arrays(n: int) -> tuple:
     return tuple(np.zeros(n) for _ in range(12))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def compute_rates(
     x,
     u,
@@ -178,7 +178,7 @@ def compute_rates(
     return npairs
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def check_particle(x, rho, u, h, i):
     """The first stability criterion particle i violates (STATUS_OK when none)."""
     if not (
@@ -197,7 +197,7 @@ def check_particle(x, rho, u, h, i):
     return STATUS_OK
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def state_is_valid(x, rho, u, h):
     """True when no particle violates a stability criterion (branch-free, fast)."""
     ok = True
@@ -210,7 +210,7 @@ def state_is_valid(x, rho, u, h):
     return ok
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def step_length(u, h, sound, du, pairs, cfl, approach):
     """The time step of eq. (20) on the current state: cfl times the smallest of
     h_i/(c_i + v_i), v_i the fastest approach of particle i to a neighbour (the u_impact
@@ -236,7 +236,7 @@ def step_length(u, h, sound, du, pairs, cfl, approach):
     return cfl * smallest
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def advance(
     x,
     rho_half,
