@@ -14,9 +14,10 @@ from __future__ import annotations
 import json
 import signal
 import sys
-import warnings
+import threading
 from pathlib import Path
 
+from . import console
 from .checks import (
     InputError,
     check_inputs,
@@ -37,10 +38,34 @@ def _terminate(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one verb; returns its exit status. Safe to call from several threads at once
+    (a workflow job inside Snakemake's process): with --log, a call's text goes to its own
+    file."""
     args = build_parser().parse_args(argv)
-    warnings.formatwarning = lambda message, *a, **k: f"warning: {message}\n"
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    console.route_warnings()
+    # the signal handler can only be set in the main thread; a job in a worker thread is
+    # stopped by Snakemake, and its writers leave only hidden temporary files
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
+        with console.to_file(args.log):
+            return _dispatch(args)
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+# matplotlib's pyplot keeps global state (its figure manager): in one process the verbs that
+# draw take turns
+DRAWING = threading.Lock()
+DRAWING_VERBS = {"check", "figure", "accuracy", "stability-map", "treatments"}
+
+
+def _dispatch(args) -> int:
+    try:
+        if args.command in DRAWING_VERBS:
+            with DRAWING:
+                return COMMANDS[args.command](args)
         return COMMANDS[args.command](args)
     except Exception as err:
         if args.debug:
@@ -48,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
         # a bad scene, config, file or value (SceneError, StudyError and CavitationError
         # are InputErrors too)
         if isinstance(err, InputError):
-            print(f"error: {err}", file=sys.stderr)
+            print(f"error: {err}", file=console.err())
             return EXIT_BAD_INPUT
         if isinstance(err, BrokenPipeError):  # the reader stopped (e.g. `| head`): no error
             sys.stdout = None  # nothing more to flush into the closed pipe
@@ -56,11 +81,9 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"error: internal error in sphshock {args.command}: {type(err).__name__}: {err} "
             "(run with --debug for the traceback)".replace("\n", " "),
-            file=sys.stderr,
+            file=console.err(),
         )
         return EXIT_INTERNAL
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 # --- one case ---------------------------------------------------------------------------
@@ -79,14 +102,15 @@ def cmd_run(args) -> int:
         print(
             f"sphshock: scene {scene.name}, {scene.n_per_length} particles per unit length, "
             f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
-            file=sys.stderr,
+            file=console.err(),
         )
     with sole_writer(args.out):
-        result = run(scene, plan, progress=False if args.quiet else None)
+        result = run(scene, plan, progress=False if args.quiet else console.say)
         write_netcdf(run_dataset(result), args.out)
     if not result.completed:
         print(
-            f"error: {result.failure['message']}; wrote {args.out} (status failed)", file=sys.stderr
+            f"error: {result.failure['message']}; wrote {args.out} (status failed)",
+            file=console.err(),
         )
         return 0 if args.accept_unstable else EXIT_UNSTABLE
     if not args.quiet:
@@ -94,7 +118,7 @@ def cmd_run(args) -> int:
             f"sphshock: wrote {args.out}: {result.steps} steps of {result.particles.count} "
             f"particles in {result.wall_seconds:.2f} s "
             f"({result.particle_steps_per_second / 1e6:.2f} M particle-steps/s)",
-            file=sys.stderr,
+            file=console.err(),
         )
     return 0
 
@@ -103,7 +127,7 @@ def cmd_scenes(args) -> int:
     scenes = builtin_scenes()
     width = max(map(len, scenes), default=0)
     for name, description in scenes.items():
-        print(f"{name:<{width}}  {description}")
+        print(f"{name:<{width}}  {description}", file=console.out())
     return 0
 
 
@@ -114,9 +138,9 @@ def cmd_plan(args) -> int:
     from .sph.solver import estimate_cost, output_schedule
 
     plan = plan_effects(scene)
-    print(f"scene {scene.name}: {scene.description}")
-    print("effects:")
-    print(plan.summary())
+    print(f"scene {scene.name}: {scene.description}", file=console.out())
+    print("effects:", file=console.out())
+    print(plan.summary(), file=console.out())
     dt, limit = scene.time_step(), scene.cfl_limit()
     rule = (
         f"adaptive (eq. 20 on every step, cfl = {scene.numerics.adaptive_cfl:g}), first"
@@ -125,18 +149,20 @@ def cmd_plan(args) -> int:
     )
     print(
         f"time step: {rule} dt = {dt:.4g}; CFL limit (20) on the initial state {limit:.4g}: "
-        f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x"
+        f"omega = {dt / limit:.3g}, margin {limit / dt:.3g}x",
+        file=console.out(),
     )
     times = output_schedule(scene)
-    print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}")
+    print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}", file=console.out())
     for t in times[1:]:
-        print(f"\npredicted waves and plateaus at t = {t:g}:")
-        print(plateau_table(scene, t))
+        print(f"\npredicted waves and plateaus at t = {t:g}:", file=console.out())
+        print(plateau_table(scene, t), file=console.out())
     cost = estimate_cost(scene, plan)
     print(
         f"\nestimated cost: {cost['particles']} particles x {cost['steps']} steps at "
         f"{cost['ns_per_particle_step']:.0f} ns per particle-step (measured here) = "
-        f"{cost['seconds']:.3g} s"
+        f"{cost['seconds']:.3g} s",
+        file=console.out(),
     )
     return 0
 
@@ -149,7 +175,7 @@ def cmd_exact(args) -> int:
     from .exact.solution import exact_dataset, plateau_table
     from .io import write_netcdf
 
-    print(plateau_table(scene, args.time))
+    print(plateau_table(scene, args.time), file=console.out())
     if args.out:
         write_netcdf(exact_dataset(scene, args.time), args.out)
     return 0
@@ -164,9 +190,10 @@ def cmd_errors(args) -> int:
     table = error_table(ds, margin_h=args.margin_h)
     print(
         f"{args.run}: scene {ds.attrs.get('scene_name', '?')}, "
-        f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h"
+        f"{ds.attrs.get('status', '?')}; plateau errors relative, margin {args.margin_h:g} h",
+        file=console.out(),
     )
-    print(compact_table(table))
+    print(compact_table(table), file=console.out())
     if args.out:
         write_error_table(table, args.out)
     return 0
@@ -191,9 +218,10 @@ def cmd_check(args) -> int:
         profile_figure(ds, times, stem.with_suffix(".png"))
         print(
             f"\n{scene.name} (n_per_length = {scene.n_per_length}, {ds.attrs['status']}): "
-            f"{stem}.nc, .csv, .png"
+            f"{stem}.nc, .csv, .png",
+            file=console.out(),
         )
-        print(compact_table(table.where(table.time > 0, drop=True)))
+        print(compact_table(table.where(table.time > 0, drop=True)), file=console.out())
     return 0
 
 
@@ -209,25 +237,26 @@ def cmd_cases(args) -> int:
         if args.commands:
             print(
                 f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
-                f"--accept-unstable {study.shell_arguments(case)}"
+                f"--accept-unstable {study.shell_arguments(case)}",
+                file=console.out(),
             )
         else:
-            print(case.run_path)
-    print(f"{len(study.cases)} cases", file=sys.stderr)
+            print(case.run_path, file=console.out())
+    print(f"{len(study.cases)} cases", file=console.err())
     return 0
 
 
 def cmd_warm_kernels(args) -> int:
     from .sph.warmup import warm_usual_kernels
 
-    print(json.dumps(warm_usual_kernels(args.out), indent=1))
+    print(json.dumps(warm_usual_kernels(args.out), indent=1), file=console.out())
     return 0
 
 
 def cmd_warm_exact(args) -> int:
     from .exact.solution import warm_exact_kernels
 
-    print(json.dumps(warm_exact_kernels(args.out), indent=1))
+    print(json.dumps(warm_exact_kernels(args.out), indent=1), file=console.out())
     return 0
 
 
@@ -255,7 +284,7 @@ def cmd_summarize(args) -> int:
     print(
         f"sphshock summarize: {n} cases ({ok} completed, {n - ok} unstable) -> {args.out}"
         + (f", {args.csv}" if args.csv else ""),
-        file=sys.stderr,
+        file=console.err(),
     )
     return 0
 
@@ -266,10 +295,11 @@ def cmd_compare(args) -> int:
     first, second = (read_dataset(p, "a summary (.nc)") for p in (args.first, args.second))
     problems, compared = summary_differences(first, second)
     for line in problems:
-        print(line)
+        print(line, file=console.out())
     print(
         f"sphshock compare: {len(compared)} variables and coordinates compared, "
-        f"{len(problems)} differences ({args.first} against {args.second})"
+        f"{len(problems)} differences ({args.first} against {args.second})",
+        file=console.out(),
     )
     return 1 if problems else 0
 
@@ -310,7 +340,7 @@ def cmd_figure(args) -> int:
             out = figures.cost_vs_resolution(ds, args.out)
         else:
             out = figures.stability_map(ds, args.n_per_length, args.out)
-    print(f"sphshock figure: wrote {out}", file=sys.stderr)
+    print(f"sphshock figure: wrote {out}", file=console.err())
     return 0
 
 
@@ -332,7 +362,7 @@ def cmd_accuracy(args) -> int:
     from .studies.summary import read_case_table, write_summary
 
     if args.step == "keep-fastest":
-        print(f"sphshock accuracy: kept {keep_fastest(args.runs, args.out)}", file=sys.stderr)
+        print(f"sphshock accuracy: kept {keep_fastest(args.runs, args.out)}", file=console.err())
         return 0
     if args.step == "summarize":
         cases = read_case_table(args.cases)
@@ -354,11 +384,11 @@ def cmd_accuracy(args) -> int:
         text = text_report(ds)
         if args.text:
             write_text(text, args.text)
-        print(text)
+        print(text, file=console.out())
         return 0
     ds = read_dataset(args.summary, "accuracy_cost.nc")
     if args.step == "table":
-        print(text_report(ds), end="")
+        print(text_report(ds), end="", file=console.out())
         return 0
     for kind, draw in (
         ("work_precision", work_precision_figure),
@@ -369,7 +399,7 @@ def cmd_accuracy(args) -> int:
         if out:
             if kind == "effects" and "effect_wall_seconds" not in ds:
                 raise InputError(f"{args.summary}: the summary has no effect runs")
-            print(f"sphshock accuracy: wrote {draw(ds, out)}", file=sys.stderr)
+            print(f"sphshock accuracy: wrote {draw(ds, out)}", file=console.err())
     return 0
 
 
@@ -393,10 +423,10 @@ def cmd_stability_map(args) -> int:
     write_csv(lim, args.limits)
     write_text(text, args.text)
     stability_map_figure(table, lim, args.figure, args.n_per_length)
-    print(text, end="")
+    print(text, end="", file=console.out())
     print(
         f"sphshock stability-map: wrote {args.cases}, {args.limits}, {args.text}, {args.figure}",
-        file=sys.stderr,
+        file=console.err(),
     )
     return 0
 
@@ -417,10 +447,10 @@ def cmd_treatments(args) -> int:
     if args.headline:
         text = headline_report(measures, args.headline_layout, args.headline_n)
         write_text(text, args.headline)
-        print(text)
+        print(text, file=console.out())
     print(
         f"sphshock treatments: {len(measures)} cases -> {args.table}, {args.figure}",
-        file=sys.stderr,
+        file=console.err(),
     )
     return 0
 

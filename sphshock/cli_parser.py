@@ -75,6 +75,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--debug", action="store_true", help="show the traceback of an error, not one line"
     )
+    parser.add_argument(
+        "--log",
+        type=Path,
+        metavar="FILE",
+        help="append the verb's output and messages to FILE instead of writing them to "
+        "standard output and error (also when calls run in threads of one process)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
     def verb(name, help_text):

@@ -13,15 +13,24 @@ import json
 import os
 import subprocess
 import tempfile
+import threading
+from functools import cache
 from pathlib import Path
 
 import xarray as xr
 
 from . import __version__
 
+# netCDF-C and HDF5 are not thread-safe, and xarray does not lock a whole write: two jobs
+# writing at once in threads of one process (the workflow's in-process jobs) crash it.
+# Every netCDF read and write of the package holds this lock.
+NETCDF_LOCK = threading.RLock()
 
+
+@cache
 def code_version() -> str:
-    """Package version, with the git commit when run from a checkout."""
+    """Package version, with the git commit when run from a checkout (asked once per
+    process)."""
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "--short", "HEAD"],
@@ -73,8 +82,14 @@ def atomic_output(path: str | Path, suffix: str = ""):
 
 def read_netcdf(path: str | Path) -> xr.Dataset:
     """A netCDF file read whole into memory (netCDF4 engine) and closed again."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
+    with NETCDF_LOCK, xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def read_attributes(path: str | Path) -> dict:
+    """The global attributes of a netCDF file (its variables not read)."""
+    with NETCDF_LOCK, xr.open_dataset(path, engine="netcdf4") as ds:
+        return dict(ds.attrs)
 
 
 def write_text(text: str, path: str | Path) -> Path:
@@ -101,7 +116,7 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
             encoding[name] = {"zlib": True, "complevel": 4}
             if var.dtype.kind == "f":
                 encoding[name]["_FillValue"] = None
-    with atomic_output(path) as tmp:
+    with atomic_output(path) as tmp, NETCDF_LOCK:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
     return Path(path)
 

@@ -426,9 +426,11 @@ def test_changing_one_value_reruns_only_the_cases_it_touches(sweep):
 
 def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep, tmp_path):
     """A case killed (SIGKILL) while it writes its file: the test hook (tests/hooks) stops
-    `sphshock run` right after the temporary file is written, before the rename. No .nc
-    is left at the case's path, what is left cannot be taken for it, and a rerun makes the
-    case again and completes it."""
+    `sphshock run` right after the temporary file is written, before the rename. The run
+    is a thread of Snakemake's own process (the profile's force-use-threads), so the kill
+    takes Snakemake with it, as a killed sweep would. No .nc is left at the case's path,
+    what is left cannot be taken for it, and a rerun (after `--unlock`, which a SIGKILL of
+    Snakemake always asks for) makes the case again and completes it."""
     work, _ = sweep
     target = (
         "results/runs/layout~stack/n_per_length~100/Ca_ratio~0.25/impedance_ratio~1.0/"
@@ -452,49 +454,24 @@ def test_a_killed_run_leaves_no_file_a_rerun_would_trust(sweep, tmp_path):
         text=True,
     )
     try:
-        pid = _wait_for_run(proc, target)
         wait_for_mark(mark, proc)
-        os.kill(pid, signal.SIGKILL)
+        os.kill(proc.pid, signal.SIGKILL)
         output, _ = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode != 0, output[-3000:]
+    assert proc.returncode == -signal.SIGKILL, output[-3000:]
     assert not (work / target).exists()
     left = sorted(p.name for p in (work / target).parent.iterdir() if "alpha_rho~0.0" in p.name)
     # only the hidden temporary file, and the writer's lock (SIGKILL cannot clean up)
     assert left == [".alpha_rho~0.0.nc.lock", Path(mark.read_text()).name], left
     assert left[1].startswith(".alpha_rho~0.0.nc.tmp-")
     # a rerun schedules the case again (nothing mistaken for a result) and completes it
+    snakemake(work, "--unlock", *TEST_CONFIG, env=env)
     _, output = snakemake(work, target, "-n", *TEST_CONFIG, env=env)
     assert job_counts(output) == {"simulate": 1, "total": 1}
     assert "Missing output files" in output
     snakemake(work, target, "-j1", *TEST_CONFIG, env=env)
     with xr.open_dataset(work / target, engine="netcdf4") as ds:
         assert ds.attrs["status"] == "completed"
-
-
-def _wait_for_run(proc: subprocess.Popen, target: str, timeout: float = 60.0) -> int:
-    """The pid of the `sphshock run` process writing `target`, once it has started."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise AssertionError(
-                f"snakemake ended before the run started:\n{proc.stdout.read()[-3000:]}"
-            )
-        for entry in Path("/proc").iterdir():
-            if not entry.name.isdigit():
-                continue
-            try:
-                argv = (entry / "cmdline").read_bytes().split(b"\0")
-            except OSError:
-                continue
-            if (
-                target.encode() in argv
-                and b"run" in argv
-                and any(a.endswith(b"sphshock") for a in argv)
-            ):
-                return int(entry.name)
-        time.sleep(0.1)
-    raise AssertionError("the sphshock run process did not start")

@@ -5,3 +5,7 @@ keep-going: true
 # safe to simply run it again.
 rerun-incomplete: true
 printshellcmds: false
+# Jobs run in threads of this Snakemake process (every rule's `run:` calls `sphshock` in
+# process, see workflow/rules/common.smk): the package is imported and the Numba kernels
+# loaded once, not once per job (about 2 s each), and the kernels (nogil) step in parallel.
+force-use-threads: true

@@ -55,7 +55,7 @@ import yaml
 
 from sphshock.exact.godunov import level_crossings
 from sphshock.exact.solution import ExactSolution, exact_solutions
-from sphshock.io import atomic_output
+from sphshock.io import NETCDF_LOCK, atomic_output
 from sphshock.scene import Scene, scene_from_dict
 
 SMALL_FRACTION = 0.01
@@ -386,7 +386,8 @@ def write_error_table(table: xr.Dataset, out_path: str | Path) -> Path:
     with atomic_output(path) as tmp:
         if suffix == ".nc":
             encoding = {name: {"_FillValue": None} for name in table.coords}
-            table.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+            with NETCDF_LOCK:
+                table.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         else:
             table.to_dataframe().to_csv(tmp, index=False)
     return path

@@ -35,7 +35,6 @@ side by side. Run as ``sphshock accuracy {summarize,figures,table} ...``.
 from __future__ import annotations
 
 import json
-import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -220,8 +219,9 @@ class AccuracyStudy(Study):
             out[f"effects.{switch}"] = "off" if switch == effect.off else "on"
         return out
 
-    def effect_shell_arguments(self, effect: EffectCase) -> str:
-        return shlex.join(override_arguments(self.effect_overrides(effect)))
+    def effect_set_arguments(self, effect: EffectCase) -> list[str]:
+        """``--set KEY=VALUE`` arguments of `sphshock run` for an effect run."""
+        return override_arguments(self.effect_overrides(effect))
 
     def effect_repeats(self) -> int:
         return int(self.block["effects"]["repeats"]) if "effects" in self.block else 1
@@ -251,7 +251,7 @@ class AccuracyStudy(Study):
             columns=["variant", "n_per_length", "off", "run", "benchmark", "log", "overrides"],
         )
 
-    def summary_arguments(self, margin_h: float) -> str:
+    def summary_arguments(self, margin_h: float) -> list[str]:
         """The options of ``sphshock accuracy summarize`` from the block."""
         block = self.block
         words = ["--thresholds", *(repr(float(t)) for t in block["thresholds"])]
@@ -264,7 +264,7 @@ class AccuracyStudy(Study):
         ):
             if block.get(key) is not None:
                 words += [flag, str(block[key])]
-        return " ".join(words + ["--margin-h", repr(float(margin_h))])
+        return words + ["--margin-h", repr(float(margin_h))]
 
     def effects_digest(self) -> str:
         return digest([[e.stem, self.effect_overrides(e)] for e in self.effect_cases()])

@@ -4,7 +4,6 @@ fits, fronts and cheapest settings, the effect runs, the dataset and its text ta
 from __future__ import annotations
 
 import datetime
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ from sphshock.analysis.work_precision import (
     pareto_front,
     power_law_fit,
 )
+from sphshock.console import say
 from sphshock.io import read_netcdf
 
 from .accuracy import (
@@ -260,7 +260,7 @@ def effect_records(
 ) -> pd.DataFrame:
     """One row per effect run: its cost, status and errors, and the time ratio and error
     change against the run of the same variant and resolution with every effect on."""
-    log = log or (lambda line: print(line, file=sys.stderr))
+    log = log or say
     rows = []
     for row in effects.to_dict("records"):
         ds = read_netcdf(row["run"])
@@ -377,20 +377,17 @@ def keep_fastest(runs, out) -> Path:
     The effect study times each run several times: on a shared machine one timing of a
     short run can be off by a factor of two.
     """
-    from sphshock.io import write_netcdf
+    from sphshock.io import read_attributes, write_netcdf
 
     runs = [Path(r) for r in runs]
     if not runs:
         raise ValueError("no runs given")
     times = []
     for run in runs:
-        with xr.open_dataset(run, engine="netcdf4") as ds:
-            times.append(
-                (
-                    float(ds.attrs.get("cpu_seconds", np.inf)),
-                    float(ds.attrs.get("wall_seconds", np.inf)),
-                )
-            )
+        attrs = read_attributes(run)
+        times.append(
+            (float(attrs.get("cpu_seconds", np.inf)), float(attrs.get("wall_seconds", np.inf)))
+        )
     best = min(range(len(runs)), key=lambda k: times[k][0])
     ds = read_netcdf(runs[best])
     ds.attrs.update(
@@ -425,7 +422,7 @@ def build(
     log=None,
 ) -> tuple[xr.Dataset, pd.DataFrame]:
     """The accuracy-cost dataset from the accuracy case table and the effect-run table."""
-    log = log or (lambda line: print(line, file=sys.stderr))
+    log = log or say
     summary, tidy = build_summary(
         cases, margin_h=margin_h, reference_cells=reference_cells, log=log
     )

@@ -28,7 +28,6 @@ from __future__ import annotations
 import datetime
 import math
 import re
-import sys
 import traceback
 from pathlib import Path
 
@@ -37,6 +36,7 @@ import pandas as pd
 import xarray as xr
 
 from sphshock.analysis import plateau_errors
+from sphshock.console import say
 from sphshock.io import read_netcdf, write_netcdf
 
 from .grid import AXES, FLOAT_AXES, STRING_AXES
@@ -288,7 +288,7 @@ def build_summary(
     that runs of the same physics (which share an exact solution, cached by
     `sphshock.exact`) follow each other.
     """
-    log = log or (lambda line: print(line, file=sys.stderr))
+    log = log or say
     compute = error_table or plateau_errors.error_table
     options = {"margin_h": margin_h}
     case_rows, parts, table_attrs = [], [], {}

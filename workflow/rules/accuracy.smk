@@ -82,18 +82,13 @@ if ACCURACY is not None:
         params:
             code=code_digest("run") + code_digest("accuracy"),
             scene_digest=ACCURACY.scene_digest(ACCURACY.block["effects"]["layout"]),
-            scene=lambda wildcards: shlex.quote(ACCURACY.effect_scene_source()),
-            sets=lambda wildcards: ACCURACY.effect_shell_arguments(
+            scene=lambda wildcards: ACCURACY.effect_scene_source(),
+            sets=lambda wildcards: ACCURACY.effect_set_arguments(
                 ACCURACY.effect_from_wildcards(wildcards)
             ),
             repeats=ACCURACY.effect_repeats(),
-        shell:
-            # timed `repeats` times; the run with the smallest solver CPU time is kept
-            "rm -rf {output}.runs && mkdir -p {output}.runs && : > {log} && "
-            "for k in $(seq {params.repeats}); do NUMBA_NUM_THREADS=1 sphshock run "
-            "{params.scene} --out {output}.runs/$k.nc --accept-unstable {params.sets} "
-            ">> {log} 2>&1; done && sphshock accuracy keep-fastest "
-            "{output}.runs/*.nc --out {output} >> {log} 2>&1 && rm -rf {output}.runs"
+        run:
+            timed_runs(params.scene, params.sets, output[0], params.repeats, log[0])
 
     rule accuracy_summary:
         """Runs, benchmarks, error tables -> results/accuracy_cost.nc and the text table."""
@@ -114,10 +109,22 @@ if ACCURACY is not None:
         params:
             code=code_digest("accuracy"),
             options=ACCURACY.summary_arguments(config["summary"]["margin_h"]),
-        shell:
-            "sphshock accuracy summarize {input.cases} --effects {input.effects} "
-            "{params.options} --out {output.nc} --text {output.text} "
-            "--csv {output.csv} > {log} 2>&1"
+        run:
+            sphshock(
+                "accuracy",
+                "summarize",
+                input.cases,
+                "--effects",
+                input.effects,
+                *params.options,
+                "--out",
+                output.nc,
+                "--text",
+                output.text,
+                "--csv",
+                output.csv,
+                log=log[0],
+            )
 
     rule accuracy_figures:
         """Work-precision, cost against resolution, and the cost of each effect (PNG)."""
@@ -133,10 +140,19 @@ if ACCURACY is not None:
             "logs/accuracy/figures.log",
         params:
             code=code_digest("accuracy"),
-        shell:
-            "sphshock accuracy figures {input.summary} "
-            "--work-precision {output.work_precision} --cost {output.cost} "
-            "--effects {output.effects} > {log} 2>&1"
+        run:
+            sphshock(
+                "accuracy",
+                "figures",
+                input.summary,
+                "--work-precision",
+                output.work_precision,
+                "--cost",
+                output.cost,
+                "--effects",
+                output.effects,
+                log=log[0],
+            )
 
     rule accuracy_cost:
         """The study's target: makes everything, then prints the cheapest-setting table."""

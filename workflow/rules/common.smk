@@ -23,7 +23,9 @@ envvars:
 import os
 import re
 import shlex
+import shutil
 import sys
+from pathlib import Path
 
 from sphshock.scene import MASS_FLUX_FORMS, SCHEMES
 from sphshock.sources import code_digest
@@ -67,6 +69,39 @@ wildcard_constraints:
     study_dir="|".join(re.escape(d) for d in ("results", STABILITY_DIR, TREATMENTS_DIR)),
 
 
+def sphshock(*argv, log, append=False, show=None):
+    """One `sphshock` verb inside this Snakemake process, in the job's thread (rules with
+    `run:`; the workflow profile sets force-use-threads): the package and the compiled
+    kernels are loaded once, not once per job. Its text goes to `log` (emptied first unless
+    `append`); a non-zero exit status fails the job. `show`: a file it wrote, printed after."""
+    from sphshock.cli import main
+
+    if not append:
+        open(log, "w").close()
+    try:
+        status = main(["--log", str(log), *map(str, argv)])
+    except SystemExit as stop:  # a usage error of the arguments (printed to stderr)
+        status = stop.code
+    if status:
+        raise WorkflowError(f"sphshock {argv[0]} exited with status {status} (see {log})")
+    if show:
+        print(Path(show).read_text(), end="")
+
+
+def timed_runs(scene, sets, out, repeats, log):
+    """An effect run timed `repeats` times; the run with the smallest solver CPU time is kept."""
+    runs = Path(f"{out}.runs")
+    shutil.rmtree(runs, ignore_errors=True)
+    runs.mkdir(parents=True)
+    open(log, "w").close()
+    for k in range(1, repeats + 1):
+        run_file = runs / f"{k}.nc"
+        sphshock("run", scene, "--out", run_file, "--accept-unstable", *sets, log=log, append=True)
+    fastest = sorted(runs.glob("*.nc"))
+    sphshock("accuracy", "keep-fastest", *fastest, "--out", out, log=log, append=True)
+    shutil.rmtree(runs)
+
+
 def case_of(wildcards):
     """The case a job's wildcards name (refuses non-canonical numbers such as 0.40)."""
     try:
@@ -107,7 +142,7 @@ def summarized_reference_option(wildcards):
 def reference_cells_option(section="summary"):
     """--reference-cells of the config section, else of `summary:`, else none."""
     cells = config[section].get("reference_cells") or config["summary"]["reference_cells"]
-    return f"--reference-cells {int(cells)}" if cells else ""
+    return ["--reference-cells", int(cells)] if cells else []
 
 
 def figure_n_per_length():

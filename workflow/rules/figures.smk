@@ -26,9 +26,19 @@ rule figure_errors_vs_alpha_rho:
     params:
         code=code_digest("figure"),
         n=figure_n_per_length(),
-    shell:
-        "sphshock figure errors-vs-alpha-rho {input.summary} --layout {wildcards.layout} "
-        "--n-per-length {params.n} --out {output} > {log} 2>&1"
+    run:
+        sphshock(
+            "figure",
+            "errors-vs-alpha-rho",
+            input.summary,
+            "--layout",
+            wildcards.layout,
+            "--n-per-length",
+            params.n,
+            "--out",
+            output[0],
+            log=log[0],
+        )
 
 
 rule figure_errors_vs_resolution:
@@ -44,8 +54,8 @@ rule figure_errors_vs_resolution:
         "logs/figures/errors_vs_resolution.log",
     params:
         code=code_digest("figure"),
-    shell:
-        "sphshock figure errors-vs-resolution {input.summary} --out {output} > {log} 2>&1"
+    run:
+        sphshock("figure", "errors-vs-resolution", input.summary, "--out", output[0], log=log[0])
 
 
 rule figure_cost_vs_resolution:
@@ -61,8 +71,8 @@ rule figure_cost_vs_resolution:
         "logs/figures/cost_vs_resolution.log",
     params:
         code=code_digest("figure"),
-    shell:
-        "sphshock figure cost-vs-resolution {input.summary} --out {output} > {log} 2>&1"
+    run:
+        sphshock("figure", "cost-vs-resolution", input.summary, "--out", output[0], log=log[0])
 
 
 rule figure_stability_map:
@@ -79,9 +89,17 @@ rule figure_stability_map:
     params:
         code=code_digest("figure"),
         n=figure_n_per_length(),
-    shell:
-        "sphshock figure stability-map {input.summary} --n-per-length {params.n} "
-        "--out {output} > {log} 2>&1"
+    run:
+        sphshock(
+            "figure",
+            "stability-map",
+            input.summary,
+            "--n-per-length",
+            params.n,
+            "--out",
+            output[0],
+            log=log[0],
+        )
 
 
 rule figure_momentum_drift:
@@ -97,8 +115,8 @@ rule figure_momentum_drift:
         "logs/figures/momentum_drift.log",
     params:
         code=code_digest("figure"),
-    shell:
-        "sphshock figure momentum-drift {input.runs} --out {output} > {log} 2>&1"
+    run:
+        sphshock("figure", "momentum-drift", *input.runs, "--out", output[0], log=log[0])
 
 
 rule figure_paper_profiles:
@@ -116,7 +134,15 @@ rule figure_paper_profiles:
         "logs/figures/profiles/alpha_rho~{alpha_rho}.log",
     params:
         code=code_digest("figure"),
-        times=" ".join(repr(float(t)) for t in (config["paper_profiles"] or {}).get("times", [])),
-    shell:
-        "sphshock figure paper-profiles {input.run} --times {params.times} "
-        "--out {output} > {log} 2>&1"
+        times=[repr(float(t)) for t in (config["paper_profiles"] or {}).get("times", [])],
+    run:
+        sphshock(
+            "figure",
+            "paper-profiles",
+            input.run,
+            "--times",
+            *params.times,
+            "--out",
+            output[0],
+            log=log[0],
+        )

@@ -1,4 +1,5 @@
-# One simulation per case: `sphshock run` writes one netCDF (temporary file, then rename).
+# One simulation per case: `sphshock run` writes one netCDF (temporary file, then rename),
+# inside Snakemake's process (see `sphshock` in common.smk).
 
 
 rule warm_numba_cache:
@@ -15,8 +16,8 @@ rule warm_numba_cache:
         runtime=15,
     params:
         code=code_digest("warm-kernels"),
-    shell:
-        "sphshock warm-kernels --out {output} > {log} 2>&1"
+    run:
+        sphshock("warm-kernels", "--out", output[0], log=log[0])
 
 
 rule simulate:
@@ -39,8 +40,15 @@ rule simulate:
     params:
         code=code_digest("run"),
         scene_digest=lambda wildcards: STUDY.scene_digest(wildcards.layout),
-        scene=lambda wildcards: shlex.quote(STUDY.scene_source(wildcards.layout)),
-        sets=lambda wildcards: STUDY.shell_arguments(case_of(wildcards)),
-    shell:
-        "NUMBA_NUM_THREADS={threads} sphshock run {params.scene} --out {output} "
-        "--accept-unstable {params.sets} > {log} 2>&1"
+        scene=lambda wildcards: STUDY.scene_source(wildcards.layout),
+        sets=lambda wildcards: STUDY.set_arguments(case_of(wildcards)),
+    run:
+        sphshock(
+            "run",
+            params.scene,
+            "--out",
+            output[0],
+            "--accept-unstable",
+            *params.sets,
+            log=log[0],
+        )

@@ -36,7 +36,24 @@ if STABILITY is not None:
             measure=config["stability"]["measure"],
             threshold=config["stability"]["threshold"],
             n=config["stability"].get("n_per_length") or STABILITY.cases[0].n_per_length,
-        shell:
-            "sphshock stability-map {input.summary} --measure {params.measure} "
-            "--threshold {params.threshold} --n-per-length {params.n} --cases {output.cases} "
-            "--limits {output.limits} --text {output.text} --figure {output.figure} 2> {log}"
+        run:
+            sphshock(
+                "stability-map",
+                input.summary,
+                "--measure",
+                params.measure,
+                "--threshold",
+                params.threshold,
+                "--n-per-length",
+                params.n,
+                "--cases",
+                output.cases,
+                "--limits",
+                output.limits,
+                "--text",
+                output.text,
+                "--figure",
+                output.figure,
+                log=log[0],
+                show=output.text,
+            )

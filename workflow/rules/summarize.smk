@@ -35,8 +35,8 @@ rule warm_exact_cache:
         "logs/warm_exact_cache.log",
     params:
         code=code_digest("warm-exact"),
-    shell:
-        "sphshock warm-exact --out {output} > {log} 2>&1"
+    run:
+        sphshock("warm-exact", "--out", output[0], log=log[0])
 
 
 rule case_table_layout:
@@ -71,9 +71,19 @@ rule summarize_layout:
         code=code_digest("summarize"),
         margin_h=config["summary"]["margin_h"],
         reference=lambda wildcards: summarized_reference_option(wildcards),
-    shell:
-        "sphshock summarize {input.cases} --out {output.nc} --csv {output.csv} "
-        "--margin-h {params.margin_h} {params.reference} > {log} 2>&1"
+    run:
+        sphshock(
+            "summarize",
+            input.cases,
+            "--out",
+            output.nc,
+            "--csv",
+            output.csv,
+            "--margin-h",
+            params.margin_h,
+            *params.reference,
+            log=log[0],
+        )
 
 
 rule summarize:
@@ -96,5 +106,14 @@ rule summarize:
         "logs/summarize/{study_dir}/merge.log",
     params:
         code=code_digest("summarize"),
-    shell:
-        "sphshock summarize --merge {input.nc} --out {output.nc} --csv {output.csv} " "> {log} 2>&1"
+    run:
+        sphshock(
+            "summarize",
+            "--merge",
+            *input.nc,
+            "--out",
+            output.nc,
+            "--csv",
+            output.csv,
+            log=log[0],
+        )

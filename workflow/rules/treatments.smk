@@ -34,10 +34,23 @@ if TREATMENTS is not None:
             code=code_digest("treatments"),
             layout=config["treatments"]["headline_layout"],
             n=config["treatments"]["headline_n_per_length"],
-            layouts=" ".join(study_layouts(TREATMENTS)),
-        shell:
-            "sphshock treatments {input.summary} --figure {output.figure} "
-            "--table {output.table} --headline {output.headline} "
-            "--headline-layout {params.layout} --headline-n {params.n} "
-            "--layouts {params.layouts} 2> {log}; "
-            "cat {output.headline}"
+            layouts=study_layouts(TREATMENTS),
+        run:
+            sphshock(
+                "treatments",
+                input.summary,
+                "--figure",
+                output.figure,
+                "--table",
+                output.table,
+                "--headline",
+                output.headline,
+                "--headline-layout",
+                params.layout,
+                "--headline-n",
+                params.n,
+                "--layouts",
+                *params.layouts,
+                log=log[0],
+                show=output.headline,
+            )
