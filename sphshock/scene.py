@@ -290,18 +290,22 @@ def load_scene(name_or_path: str | Path, overrides: list[str] | dict | None = No
     numbers, values in YAML: ``numerics.alpha_rho=0.1``, ``layers.1.x=[0.5,0.8]``)
     or a dict of dotted keys to values.
     """
+    return scene_from_dict(read_scene_data(name_or_path), overrides, str(name_or_path))
+
+
+def read_scene_data(name_or_path: str | Path) -> dict:
+    """The mapping of a built-in scene or a YAML file as written, not yet validated (the
+    defaults of its scheme not yet filled in)."""
     source = str(name_or_path)
     path = Path(source)
     if source in builtin_names() and not path.exists():
-        data = _read_yaml(SCENE_DIR / f"{source}.yaml", source)
-    elif path.exists():
-        data = _read_yaml(path, source)
-    else:
-        raise SceneError(
-            f"scene {source!r}: no such built-in scene or file; built-in scenes: "
-            f"{', '.join(builtin_names())}"
-        )
-    return scene_from_dict(data, overrides, source)
+        return _read_yaml(SCENE_DIR / f"{source}.yaml", source)
+    if path.exists():
+        return _read_yaml(path, source)
+    raise SceneError(
+        f"scene {source!r}: no such built-in scene or file; built-in scenes: "
+        f"{', '.join(builtin_names())}"
+    )
 
 
 def scene_from_dict(

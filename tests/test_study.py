@@ -103,6 +103,10 @@ def test_scheme_axis_names_the_path_and_sets_scheme_and_time_step(study):
     assert "/scheme~riemann/mass_flux_form~paper/alpha_rho~1.0" in riemann.run_path
     scene = study.scene(riemann)
     assert scene.numerics.scheme == "riemann" and scene.numerics.adaptive_cfl == 0.1
+    # the scheme's own defaults, as `sphshock run` gives them (the base scene names paper)
+    assert (scene.numerics.omega, scene.numerics.beta) == ("volume", 4.0)
+    cli = load_scene(study.scene_source("sandwich"), study.overrides(riemann))
+    assert scene == cli
     paper = study.scene(st.Case("sandwich", 400, 0.25, 1.0, 0.4))
     assert paper.numerics.scheme == "paper" and paper.numerics.adaptive_cfl is None
     assert paper.numerics.dt == pytest.approx(1e-4, rel=1e-12)

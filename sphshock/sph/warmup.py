@@ -2,43 +2,40 @@
 
 from __future__ import annotations
 
-import itertools
 import time
 from pathlib import Path
 
 import numba
 
 from sphshock.io import write_flag
-from sphshock.scene import Numerics
+from sphshock.scene import SCHEMES, load_scene
 
-from .effects import EffectsPlan
+from .effects import plan_effects
+from .kernels import SWITCHES
 from .solver import kernel_flags, warm_up
 
 
-def warm_usual_kernels(out: str | Path | None = None, forms=("paper",)) -> dict:
+def warm_usual_kernels(out: str | Path | None = None) -> dict:
     """Compile (or load) the kernels of the usual effect combinations, once.
 
-    The 8 combinations of variable_h, viscosity and mass_flux (off, or on in each of
-    `forms`; by default the paper's form) with the paper's Omega: compiling them (~15 s
-    from a cold cache) before the simulations start means that the usual jobs only read
-    the cache. The other treatments and numerics.omega = volume compile on first use
-    (~2 s each). `solver.warm_up` holds a file lock while compiling, so concurrent jobs
-    (or a warm-up and a job started by hand) never write the cache together.
-    `out`, if given, is a flag file naming the variants (no timings: see `io.write_flag`).
+    The usual combinations are those of the paper's benchmark (zisis2013) under each scheme:
+    nearly every case of the studies runs one of them. Compiling them (about 3 s each from
+    a cold cache) before the simulations start means that those jobs only read the cache;
+    a case of another combination compiles it on first use (about 3 s), and
+    `solver.warm_up` holds a file lock meanwhile, so jobs never write the cache together.
+    The list is fixed, not taken from the grid: re-making the flag re-makes every run
+    that depends on it. `out`, if given, is a flag file naming the variants (no timings:
+    see `io.write_flag`).
     """
     timings = {}
     start = time.perf_counter()
-    for variable_h, viscosity, form in itertools.product(
-        (True, False), (True, False), (None, *forms)
-    ):
-        plan = EffectsPlan(
-            variable_h, viscosity, form is not None, {}, mass_flux_form=form or "paper"
+    for scheme in SCHEMES:
+        scene = load_scene("zisis2013", [f"numerics.scheme={scheme}"])
+        flags = kernel_flags(plan_effects(scene), scene.numerics)
+        name = ",".join(
+            f"{switch}={'on' if flag else 'off'}" for switch, flag in zip(SWITCHES, flags)
         )
-        name = (
-            f"variable_h={'on' if variable_h else 'off'},"
-            f"viscosity={'on' if viscosity else 'off'},mass_flux={form or 'off'}"
-        )
-        timings[name] = warm_up(kernel_flags(plan, Numerics()))  # the default numerics
+        timings[name] = warm_up(flags)
     if out:
         write_flag({"numba": numba.__version__, "variants": sorted(timings)}, out)
     return {"total_seconds": time.perf_counter() - start, "variants": timings}

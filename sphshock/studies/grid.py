@@ -58,7 +58,7 @@ from sphshock.scene import (
     Scene,
     SceneError,
     builtin_names,
-    load_scene,
+    read_scene_data,
     scene_from_dict,
 )
 
@@ -379,13 +379,24 @@ class Study:
         return source
 
     @cached_property
-    def _base_scenes(self) -> dict:
+    def _base_data(self) -> dict:
+        """Each layout's base scene as written (what `sphshock run` reads)."""
         out = {}
         for name in self.layouts:
             source = self.scene_source(name)
             path = self.workdir / source
             try:
-                out[name] = load_scene(path if path.exists() else source)
+                out[name] = read_scene_data(path if path.exists() else source)
+            except SceneError as err:
+                raise StudyError(f"layouts.{name}.scene: {err}") from None
+        return out
+
+    @cached_property
+    def _base_scenes(self) -> dict:
+        out = {}
+        for name, data in self._base_data.items():
+            try:
+                out[name] = scene_from_dict(data, source=self.scene_source(name))
             except SceneError as err:
                 raise StudyError(f"layouts.{name}.scene: {err}") from None
         return out
@@ -446,7 +457,7 @@ class Study:
         return out
 
     def _initial_step(self, case: Case, overrides: dict) -> float:
-        data = self._base_scenes[case.layout].model_dump(mode="json")
+        data = self._base_data[case.layout]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # off-lattice edges: reported by check_scenes
             return scene_from_dict(data, overrides, source=case.layout).time_step()
@@ -459,9 +470,9 @@ class Study:
         return shlex.join(self.set_arguments(case))
 
     def scene(self, case: Case) -> Scene:
-        """The validated scene of a case (what `sphshock run` will build from the arguments)."""
-        base = self._base_scenes[case.layout]
-        data = base.model_dump(mode="json")
+        """The validated scene of a case: the base scene as written with the case's overrides,
+        as `sphshock run` builds it (a scheme set by an override brings its own defaults)."""
+        data = self._base_data[case.layout]
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             try:
