@@ -309,8 +309,15 @@ def read_scene_data(name_or_path: str | Path) -> dict:
 
 
 def scene_from_dict(
-    data: dict, overrides: list[str] | dict | None = None, source: str = "scene"
+    data: dict,
+    overrides: list[str] | dict | None = None,
+    source: str = "scene",
+    off_lattice: str = "warn",
 ) -> Scene:
+    """The validated scene of a mapping with overrides applied. A layer edge off the
+    particle lattice is rounded onto it with a warning (`off_lattice` "warn"), or is a
+    SceneError ("error"), or passes silently ("ignore"): chosen here, not by changing the
+    process's warning filters, which threads of one process share."""
     data = copy.deepcopy(data)
     for key, value in _parse_overrides(overrides, source):
         _set_dotted(data, key, value, source)
@@ -318,7 +325,8 @@ def scene_from_dict(
         scene = Scene.model_validate(data)
     except ValidationError as err:
         raise SceneError(_format_validation_error(err, source)) from None
-    _warn_off_lattice(scene, source)
+    if off_lattice != "ignore":
+        _warn_off_lattice(scene, source, error=off_lattice == "error")
     return scene
 
 
@@ -407,13 +415,15 @@ def _format_validation_error(err: ValidationError, source: str) -> str:
     return f"scene {source!r}: " + "; ".join(lines)
 
 
-def _warn_off_lattice(scene: Scene, source: str) -> None:
+def _warn_off_lattice(scene: Scene, source: str, error: bool = False) -> None:
     n = scene.n_per_length
     for k, layer in enumerate(scene.layers):
         for edge in layer.x:
             if abs(edge * n - round(edge * n)) > LATTICE_TOL * max(1.0, abs(edge * n)):
-                warnings.warn(
+                message = (
                     f"scene {source!r}: layers.{k}.x edge {edge} is not on the particle "
-                    f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}",
-                    stacklevel=3,
+                    f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}"
                 )
+                if error:
+                    raise SceneError(message)
+                warnings.warn(message, stacklevel=3)

@@ -5,8 +5,7 @@ Shared by the studies (classification, headlines) and the figures.
 
 from __future__ import annotations
 
-import warnings
-
+import numpy as np
 import xarray as xr
 
 
@@ -107,6 +106,6 @@ def worst_over_table(ds: xr.Dataset, name: str, point: dict | None = None) -> xr
             var = var.where(_sel(ds["headline"], point) == 1)
         if "table_n_particles" in ds:
             var = var.where(_sel(ds["table_n_particles"], point) >= MIN_PLATEAU_PARTICLES)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return var.max(dim=dims, skipna=True)
+    # NaN where every value is NaN, without numpy's all-NaN warning (warning filters are
+    # the process's, shared by the threads of in-process jobs: none is changed here)
+    return var.fillna(-np.inf).max(dim=dims).where(var.notnull().any(dim=dims))

@@ -47,7 +47,6 @@ import json
 import math
 import re
 import shlex
-import warnings
 from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
@@ -458,9 +457,8 @@ class Study:
 
     def _initial_step(self, case: Case, overrides: dict) -> float:
         data = self._base_data[case.layout]
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # off-lattice edges: reported by check_scenes
-            return scene_from_dict(data, overrides, source=case.layout).time_step()
+        # off-lattice edges: reported by check_scenes
+        return scene_from_dict(data, overrides, case.layout, off_lattice="ignore").time_step()
 
     def set_arguments(self, case: Case) -> list[str]:
         """``--set KEY=VALUE`` arguments of `sphshock run` for a case (not shell-quoted)."""
@@ -473,12 +471,7 @@ class Study:
         """The validated scene of a case: the base scene as written with the case's overrides,
         as `sphshock run` builds it (a scheme set by an override brings its own defaults)."""
         data = self._base_data[case.layout]
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            try:
-                return scene_from_dict(data, self.overrides(case), source=case.layout)
-            except UserWarning as warning:
-                raise SceneError(str(warning)) from None
+        return scene_from_dict(data, self.overrides(case), case.layout, off_lattice="error")
 
     def check_scenes(self) -> None:
         """Build one scene per layout and resolution (the ratios cannot make a scene
