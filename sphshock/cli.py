@@ -89,6 +89,17 @@ def _dispatch(args) -> int:
 # --- one case ---------------------------------------------------------------------------
 
 
+def _threads(args) -> int:
+    """--threads N: numba's thread count of this (Python) thread, which is thread-local, so
+    runs on other threads of the process keep theirs; the solver uses them for big runs."""
+    threads = max(1, args.threads)
+    if threads > 1:
+        import numba
+
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    return threads
+
+
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     check_output(args.out, (".nc",))
@@ -105,7 +116,9 @@ def cmd_run(args) -> int:
             file=console.err(),
         )
     with sole_writer(args.out):
-        result = run(scene, plan, progress=False if args.quiet else console.say)
+        result = run(
+            scene, plan, progress=False if args.quiet else console.say, threads=_threads(args)
+        )
         write_netcdf(run_dataset(result), args.out)
     if not result.completed:
         print(

@@ -2,10 +2,9 @@
 
 From the bottom: the base modules (scene, eos, io, sources, checks, console, the package
 itself), then exact, sph, analysis, studies, figures, and the command (cli, __main__) on
-top. A module
-may import its own layer and those below, never one above. The rerun digests of the
-workflow (`sphshock.sources`) follow the same imports, so the test also checks that a
-simulation's code holds no analysis, study or figure module.
+top. A module may import its own layer and those below, never one above. The rerun
+digests of the workflow (`sphshock.sources`) follow the same imports, so the test also
+checks that a simulation's code holds no analysis, study or figure module.
 """
 
 import ast
