@@ -79,7 +79,7 @@ def thin_layers(state: dict, particles, scene) -> list[dict]:
         state["x"],
         particles.mass / state["rho"],
         state["h"],
-        same_properties(particles.rho0, particles.Ca),
+        particles.material_key,
         particles.layer,
         scene.numerics.kappa,
     )

@@ -16,6 +16,7 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -26,7 +27,7 @@ from sphshock.scene import Scene
 
 from . import kernels
 from .effects import EffectsPlan, plan_effects
-from .resolution import under_resolved
+from .resolution import same_properties, under_resolved
 
 # Diagnostics are sampled every this many steps (plus at every output time).
 DIAGNOSTICS_EVERY = 50
@@ -51,6 +52,13 @@ class Particles:
     rho0: np.ndarray
     Ca: np.ndarray
     layer: np.ndarray  # index into scene.layers
+
+    @cached_property
+    def material_key(self) -> np.ndarray:
+        """Equal for particles of equal rho0 and Ca (`resolution.same_properties`), for the
+        under-resolution check of every diagnostics sample (found once: np.unique over
+        the particles costs more than the check itself)."""
+        return same_properties(self.rho0, self.Ca)
 
     @property
     def count(self) -> int:

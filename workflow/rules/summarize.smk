@@ -35,8 +35,10 @@ rule warm_exact_cache:
         "logs/warm_exact_cache.log",
     params:
         code=code_digest("warm-exact"),
-    run:
-        sphshock("warm-exact", "--out", output[0], log=log[0])
+    # a process of its own (not run:): it compiles on the other core while the SPH kernels
+    # compile in Snakemake's process (Numba compiles one function at a time per process)
+    shell:
+        "sphshock warm-exact --out {output} > {log} 2>&1"
 
 
 rule case_table_layout:
