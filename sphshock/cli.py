@@ -89,20 +89,13 @@ def _dispatch(args) -> int:
 # --- one case ---------------------------------------------------------------------------
 
 
-def _threads(args) -> int:
-    """--threads N: numba's thread count of this (Python) thread, which is thread-local, so
-    runs on other threads of the process keep theirs; the solver uses them for big runs."""
-    threads = max(1, args.threads)
-    if threads > 1:
-        import numba
-
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-    return threads
-
-
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     check_output(args.out, (".nc",))
+    if args.threads < 1:
+        raise InputError(f"--threads {args.threads}: give 1 or more threads")
+    import numba
+
     from .io import write_netcdf
     from .sph.effects import plan_effects
     from .sph.output import run_dataset
@@ -115,9 +108,13 @@ def cmd_run(args) -> int:
             f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
             file=console.err(),
         )
+    if args.threads > 1:
+        # numba's thread count is the calling thread's own: runs on other threads of the
+        # process (the workflow's in-process jobs) keep theirs
+        numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     with sole_writer(args.out):
         result = run(
-            scene, plan, progress=False if args.quiet else console.say, threads=_threads(args)
+            scene, plan, progress=False if args.quiet else console.say, threads=args.threads
         )
         write_netcdf(run_dataset(result), args.out)
     if not result.completed:

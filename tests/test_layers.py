@@ -1,10 +1,10 @@
 """The package's layers: every import inside `sphshock` runs downwards (read with `ast`).
 
-From the bottom: the base modules (scene, eos, io, sources, checks, console, the package
-itself), then exact, sph, analysis, studies, figures, and the command (cli, __main__) on
-top. A module may import its own layer and those below, never one above. The rerun
-digests of the workflow (`sphshock.sources`) follow the same imports, so the test also
-checks that a simulation's code holds no analysis, study or figure module.
+From the bottom: the base modules (scene, eos, io, sources, checks, console, numba_cache,
+the package itself), then exact, sph, analysis, studies, figures, and the command (cli,
+__main__) on top. A module may import its own layer and those below, never one above. The
+rerun digests of the workflow (`sphshock.sources`) follow the same imports, so the test
+also checks that a simulation's code holds no analysis, study or figure module.
 """
 
 import ast
@@ -23,6 +23,7 @@ LAYERS = {
     "sphshock.sources": 0,
     "sphshock.checks": 0,
     "sphshock.console": 0,
+    "sphshock.numba_cache": 0,
     "sphshock.exact": 1,
     "sphshock.sph": 2,
     "sphshock.analysis": 3,

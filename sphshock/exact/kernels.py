@@ -12,6 +12,10 @@ import math
 import numpy as np
 from numba import njit
 
+from sphshock import numba_cache
+
+numba_cache.install()  # cache saves safe across processes
+
 EPS = 2.220446049250313e-16
 
 # Status codes of the Numba kernels.

@@ -19,6 +19,10 @@ from pathlib import Path
 
 from numba.core import config as _numba_config
 
+from sphshock import numba_cache
+
+numba_cache.install()  # cache saves safe across processes, before any kernel is compiled
+
 
 def sources_digest() -> str:
     """A digest of the sources of every module of this package."""

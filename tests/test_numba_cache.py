@@ -1,0 +1,92 @@
+"""Numba's cache with several processes compiling at once (`sphshock.numba_cache`).
+
+Two processes compile different specialisations of one cached function at the same time;
+each waits 1 s between choosing its data file and writing the index (a test hook on
+`_save_index`), which makes the race of Numba's unlocked save certain: without the lock
+both take data file 1 and the index maps a signature to the other's machine code. A third
+process then loads both specialisations from the cache and must get each one's own result.
+"""
+
+import subprocess
+import sys
+import textwrap
+
+MODULE = textwrap.dedent(
+    """
+    from numba import njit
+
+    @njit(cache=True)
+    def kind(x):
+        # a different constant per specialisation: float64 -> 1.5, int64 -> 7
+        if isinstance(x, float):
+            return 1.5
+        return 7
+    """
+)
+
+COMPILE = textwrap.dedent(
+    """
+    import sys, time
+    from pathlib import Path
+    if sys.argv[2] == "locked":
+        from sphshock import numba_cache
+        numba_cache.install()
+    from numba.core import caching
+    original = caching.IndexDataCacheFile._save_index
+    def slow(self, overloads):
+        time.sleep(1.0)  # both processes have read the index and chosen a data file by now
+        original(self, overloads)
+    caching.IndexDataCacheFile._save_index = slow
+    sys.path.insert(0, sys.argv[3])
+    go = Path(sys.argv[3]) / "go"
+    while not go.exists():
+        time.sleep(0.01)
+    import cachedmod
+    print(cachedmod.kind(2.0 if sys.argv[1] == "float" else 2))
+    """
+)
+
+LOAD = textwrap.dedent(
+    """
+    import sys
+    sys.path.insert(0, sys.argv[1])
+    import cachedmod
+    print(cachedmod.kind(2.0), cachedmod.kind(2), len(cachedmod.kind.stats.cache_hits))
+    """
+)
+
+
+def _race(tmp_path, mode):
+    (tmp_path / "cachedmod.py").write_text(MODULE)
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", COMPILE, kind, mode, str(tmp_path)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for kind in ("float", "int")
+    ]
+    (tmp_path / "go").write_text("")
+    for proc in procs:
+        out, err = proc.communicate(timeout=120)
+        assert proc.returncode == 0, err
+    load = subprocess.run(
+        [sys.executable, "-c", LOAD, str(tmp_path)], capture_output=True, text=True, timeout=120
+    )
+    return load
+
+
+def test_two_processes_saving_one_function_at_once_keep_their_own_code(tmp_path):
+    load = _race(tmp_path, "locked")
+    assert load.returncode == 0, load.stderr
+    # each signature loads its own code; both came from the cache (2 hits)
+    assert load.stdout.split() == ["1.5", "7", "2"], load.stdout
+
+
+def test_without_the_lock_the_race_is_real(tmp_path):
+    """The same race with Numba's own save: the cache loses a specialisation or maps one
+    signature to the other's code (wrong result, or a crash; measured: one of the two lost,
+    1 cache hit). Shows that the test above reaches the race rather than passing by timing."""
+    load = _race(tmp_path, "unlocked")
+    assert load.returncode != 0 or load.stdout.split() != ["1.5", "7", "2"], load.stdout
