@@ -1,41 +1,82 @@
 """Numba's on-disk cache, safe when several processes compile at once.
 
-Numba saves a compiled specialisation (`numba.core.caching.IndexDataCacheFile.save`) by
-reading the function's index, taking the first free data-file number, writing the index
-and then the data, with no lock between processes. Two processes that compile different
-specialisations of one function at the same time (two test workers, two jobs of a sweep)
-both take number 1: the index keeps one signature, the data file the other's machine
-code, and the next process to load it runs the wrong code and crashes (seen here: a
-segmentation fault in a clean clone's test run; Numba issues #4807 and #10128). With
-`install()`, every save holds an exclusive lock on a file beside the index, so reading
-and writing the index and writing the data are one step per process. Nothing here
-imports the rest of the package.
+Numba's cache is not safe for processes that compile at the same time (two test workers,
+two jobs of a sweep, two jobs on a cluster sharing one file system):
+
+- a save (`numba.core.caching.IndexDataCacheFile.save`) reads the function's index, takes
+  the first free data-file number, writes the index, then the data, with no lock: two
+  processes saving different specialisations of one function both take number 1, and the
+  index keeps one signature with the other's machine code;
+- the native names of the functions a process compiles depend on the order it compiled
+  them in, so pieces cached by two processes compiling at once need not fit together
+  (Numba issues #4807 and #10128).
+
+Both were seen here as segmentation faults in a clean clone's test run, in a process that
+loaded a cache two test workers had written. `install()` makes every compile of a cached
+function (the outermost one of a thread, with the functions it compiles along) hold an
+exclusive lock on a file in that function's cache directory, after Numba's own compiler
+lock: processes compile one after the other, and a process that waited finds in the cache
+what the other compiled and loads it. Every save holds a lock beside the index too.
+Nothing here imports the rest of the package.
 """
 
 from __future__ import annotations
 
 import fcntl
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
-from numba.core import caching
+from numba.core import caching, dispatcher
+from numba.core.compiler_lock import global_compiler_lock
+
+_COMPILING = threading.local()  # this thread already holds the compile lock
 
 
-def _locked(save):
+@contextmanager
+def _file_lock(path: Path):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def _locked_save(save):
     def locked_save(self, key, data):
-        lock_path = Path(self._index_path + ".lock")
-        lock_path.parent.mkdir(parents=True, exist_ok=True)
-        with open(lock_path, "a") as lock:
-            fcntl.flock(lock, fcntl.LOCK_EX)
-            try:
-                return save(self, key, data)
-            finally:
-                fcntl.flock(lock, fcntl.LOCK_UN)
+        with _file_lock(Path(self._index_path + ".lock")):
+            return save(self, key, data)
 
     locked_save.unlocked = save
     return locked_save
 
 
+def _locked_compile(compile_):
+    def locked_compile(self, sig):
+        cache_path = getattr(self._cache, "_cache_path", None)  # None: not cached
+        if cache_path is None or getattr(_COMPILING, "held", False):
+            return compile_(self, sig)
+        # Numba's lock first, always: a thread holding it never waits for the file lock
+        # while another holds the file lock and waits for Numba's
+        with global_compiler_lock, _file_lock(Path(cache_path) / "sphshock-compile.lock"):
+            _COMPILING.held = True
+            try:
+                return compile_(self, sig)
+            finally:
+                _COMPILING.held = False
+
+    locked_compile.unlocked = compile_
+    return locked_compile
+
+
 def install() -> None:
-    """Make Numba's cache saves take the lock (once per process; Numba 0.59-0.68 API)."""
-    if not hasattr(caching.IndexDataCacheFile.save, "unlocked"):
-        caching.IndexDataCacheFile.save = _locked(caching.IndexDataCacheFile.save)
+    """Lock Numba's compiles and cache saves across processes (once per process; the
+    Numba 0.59-0.68 internals)."""
+    index = caching.IndexDataCacheFile
+    if not hasattr(index.save, "unlocked"):
+        index.save = _locked_save(index.save)
+    jit = dispatcher.Dispatcher
+    if not hasattr(jit.compile, "unlocked"):
+        jit.compile = _locked_compile(jit.compile)
