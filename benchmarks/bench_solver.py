@@ -18,11 +18,7 @@ Prints, side by side in one run, and writes benchmarks/results/solver.json:
   noisy machine slows all alike) and their medians compared; written to
   benchmarks/results/solver_schemes.json and .md.
 
-- one and two threads (`run(threads=...)`): n_l = 400 and 1600 on one, 6400 on one and
-  two, interleaved, with the load average; benchmarks/results/solver_threads.json and .md.
-
-Run: python benchmarks/bench_solver.py   (about four minutes)
-     python benchmarks/bench_solver.py --threads-only
+Run: python benchmarks/bench_solver.py   (about two minutes)
      python benchmarks/bench_solver.py --schemes-only   (the schemes alone, about a minute)
 """
 
@@ -181,7 +177,7 @@ def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, d
         per_particle = (state.mass, state.rho0, state.inv_ca, state.sound, state.impedance)
         buffers = (state.pairs, state.work, state.drho, state.du)
         npairs = compute_rates(
-            x, u, rho, h, *per_particle, state.layer, *state.params, *buffers, 1, *flags
+            x, u, rho, h, *per_particle, state.layer, *state.params, *buffers, *flags
         )
         if npairs < 0:
             raise SystemExit("benchmark: pair buffers too small")
@@ -192,21 +188,20 @@ def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, d
 
     def paper_args():
         state, flags, x, u, rho, h, _ = prepared["paper"]
-        p, _, _, grad, inv_rho, vol, cont, p_omega, grad_p, _, _, _ = state.work
+        p, _, _, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, _ = state.work
         _, _, alpha_u, beta, alpha_rho = state.params
         per_particle = (x, u, p, state.sound, state.mass, rho, h, state.inv_ca, grad, inv_rho)
-        per_particle += (vol, cont, p_omega, grad_p)
-        args = (0, x.size, *per_particle, alpha_u, beta, alpha_rho, state.pairs)
-        args += (state.drho, state.du)
+        per_particle += (vol, cont, p_omega, grad_p, renorm)
+        args = (*per_particle, alpha_u, beta, alpha_rho, state.pairs, state.drho, state.du)
         _, viscosity, mass_flux, _, delta_diffusion, _, _ = flags
         return args, (viscosity, mass_flux, delta_diffusion)
 
     def riemann_args():
         state, flags, x, u, _, _, _ = prepared["riemann"]
-        p, _, _, grad, inv_rho, vol, cont, p_omega, _, _, _, _ = state.work
+        p, _, _, grad, inv_rho, vol, cont, p_omega, _, _, _ = state.work
         _, _, alpha_u, beta, alpha_rho = state.params
-        per_particle = (0, x.size, x, u, p, grad, inv_rho, vol, cont, p_omega)
-        per_particle += (state.impedance, state.layer, state.sound)
+        per_particle = (x, u, p, grad, inv_rho, vol, cont, p_omega, state.impedance, state.layer)
+        per_particle += (state.sound,)
         args = (*per_particle, alpha_u, beta, alpha_rho, state.pairs, state.drho, state.du)
         _, viscosity, mass_flux, _, _, _, _ = flags
         return args, (viscosity, mass_flux)
@@ -357,67 +352,14 @@ def run_scheme_comparison() -> None:
     print(f"wrote {out} and {md}")
 
 
-def threads_comparison(rounds: int = 5) -> None:
-    """ns per particle-step of whole runs, interleaved: n_l = 400 and 1600 on one thread, and
-    n_l = 6400 on one and two threads (zisis2013 to t = 0.05, dt = 2.5e-5, the CFL limit of
-    n_l = 6400 being 3.1e-5), with the machine's load; solver_threads.json and .md."""
-    import numba
-
-    base = ["t_end=0.05", "output_times=[]", "numerics.dt=2.5e-5"]
-    cases = {"400 x1": (400, 1), "1600 x1": (1600, 1), "6400 x1": (6400, 1), "6400 x2": (6400, 2)}
-    scenes = {
-        k: load_scene("zisis2013", [f"n_per_length={n}", *base]) for k, (n, _) in cases.items()
-    }
-    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    load = [os.getloadavg()]
-
-    def timer(name):
-        def call():
-            result = run(scenes[name], progress=False, threads=cases[name][1])
-            return 1e9 * result.wall_seconds / (result.steps * result.particles.count)
-
-        return call
-
-    times = interleaved({name: timer(name) for name in cases}, rounds)
-    load.append(os.getloadavg())
-    med = {name: median(v) for name, v in times.items()}
-    speedup = paired_median(times, "6400 x1", "6400 x2")
-    lines = ["| case (n_l x threads) | ns per particle-step |", "|---|---:|"]
-    lines += [f"| {name} | {value:.1f} |" for name, value in med.items()]
-    lines.append(f"| 6400: two threads' speed-up | {speedup:.2f}x |")
-    title = (
-        f"sphshock solver threads (zisis2013 to t = 0.05, dt = 2.5e-5): medians of {rounds} "
-        f"interleaved rounds; load average before/after {load[0][0]:.2f}/{load[1][0]:.2f}"
-    )
-    print(title)
-    print("\n".join(lines))
-    RESULTS.mkdir(exist_ok=True)
-    date = time.strftime("%Y-%m-%d %H:%M:%S")
-    data = {"ns": med, "all": times, "speedup_6400": speedup, "load": load, "date": date}
-    (RESULTS / "solver_threads.json").write_text(json.dumps(data, indent=2))
-    (RESULTS / "solver_threads.md").write_text(
-        f"{title}\n\nMeasured {date}; `python benchmarks/bench_solver.py --threads-only`.\n\n"
-        + "\n".join(lines)
-        + "\n"
-    )
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument(
         "--schemes-only", action="store_true", help="only the paper/riemann/adaptive comparison"
     )
-    parser.add_argument(
-        "--threads-only", action="store_true", help="only the one/two thread comparison"
-    )
-    args = parser.parse_args()
-    if args.threads_only:
-        threads_comparison()
-        return
-    if not args.schemes_only:
+    if not parser.parse_args().schemes_only:
         solver_benchmark()
     run_scheme_comparison()
-    threads_comparison()
 
 
 def solver_benchmark() -> None:

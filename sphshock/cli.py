@@ -92,10 +92,6 @@ def _dispatch(args) -> int:
 def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     check_output(args.out, (".nc",))
-    if args.threads < 1:
-        raise InputError(f"--threads {args.threads}: give 1 or more threads")
-    import numba
-
     from .io import write_netcdf
     from .sph.effects import plan_effects
     from .sph.output import run_dataset
@@ -108,14 +104,8 @@ def cmd_run(args) -> int:
             f"dt = {scene.time_step():.4g}, t_end = {scene.t_end:g}\neffects:\n{plan.summary()}",
             file=console.err(),
         )
-    if args.threads > 1:
-        # numba's thread count is the calling thread's own: runs on other threads of the
-        # process (the workflow's in-process jobs) keep theirs
-        numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     with sole_writer(args.out):
-        result = run(
-            scene, plan, progress=False if args.quiet else console.say, threads=args.threads
-        )
+        result = run(scene, plan, progress=False if args.quiet else console.say)
         write_netcdf(run_dataset(result), args.out)
     if not result.completed:
         print(

@@ -100,12 +100,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="exit 0 when the run becomes unstable (the file records the failure); "
         f"otherwise such a run exits with status {EXIT_UNSTABLE}",
     )
-    p.add_argument(
-        "--threads",
-        type=int,
-        default=1,
-        help="threads for the pair passes of a big run (from 3000 particles; default 1)",
-    )
     p = verb(
         "check",
         "run scenes and judge them against the exact solution: error tables and profile figures",

@@ -33,9 +33,6 @@ from .resolution import same_properties, under_resolved
 DIAGNOSTICS_EVERY = 50
 # A progress line is printed when a run has taken this long, then at this interval.
 PROGRESS_SECONDS = 5.0
-# The fewest particles for which the pair passes run on threads (`run(threads=...)`):
-# below it one thread is as fast (benchmarks/results/solver_threads.md).
-PARALLEL_MIN_PARTICLES = 3000
 # Initial pair buffer: pairs per particle (kappa * eta particles on one side, plus room).
 PAIR_SLACK = 2.0
 
@@ -167,7 +164,6 @@ class _State:
         self.du = np.zeros(n)
         self.allocate_pairs(int(n * (num.kappa * num.eta + 1) * PAIR_SLACK) + 16)
         self.dt_log = []  # the step lengths taken, one array per kernel call
-        self.threads = 1  # of the pair passes (`kernel_threads`)
 
     def allocate_pairs(self, capacity: int) -> None:
         self.pairs = kernels.new_pair_buffers(self.x.size, capacity)
@@ -187,15 +183,12 @@ class _State:
         }
 
 
-def evaluate_rates(
-    x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None, layer=None, threads=1
-):
+def evaluate_rates(x, u, rho, mass, rho0, Ca, numerics, plan: EffectsPlan, h=None, layer=None):
     """The Numba rates (D rho/Dt, Du/Dt) and Omega of one state, outside the time loop.
 
     For tests and benchmarks; `h` is needed only when variable_h is off, `layer` (the layer
     index of each particle) only by the riemann scheme: by default a new layer starts
-    wherever rho0 or Ca changes. `threads` > 1: the pair passes on that many threads
-    (whatever the particle count; the caller sets numba's thread count).
+    wherever rho0 or Ca changes.
     """
     n = x.size
     h = np.array(h if h is not None else numerics.eta * mass / rho, dtype=float)
@@ -227,7 +220,6 @@ def evaluate_rates(
             work,
             drho,
             du,
-            threads,
             *kernel_flags(plan, numerics),
         )
         if npairs >= 0:
@@ -271,19 +263,15 @@ def output_schedule(scene: Scene) -> list[float]:
     return sorted(set([0.0, *scene.output_times, scene.t_end]))
 
 
-def run(
-    scene: Scene, plan: EffectsPlan | None = None, progress=None, threads: int = 1
-) -> RunResult:
+def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResult:
     """Integrate a scene from t = 0 to t_end with the effects of `plan`.
 
     `progress` is a callable taking a line of text (default: stderr, for runs
-    longer than a few seconds); pass `False` to silence it. `threads`: the most threads
-    the pair passes may use (`kernel_threads`); results equal one thread's to round-off.
+    longer than a few seconds); pass `False` to silence it.
     """
     plan = plan or plan_effects(scene)
     particles = make_particles(scene)
     state = _State(particles, scene)
-    state.threads = kernel_threads(particles.count, threads)
     flags = kernel_flags(plan, scene.numerics)
     dt_max = scene.time_step()
     result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
@@ -356,32 +344,6 @@ def run(
     return result
 
 
-def kernel_threads(particles: int, threads: int) -> int:
-    """The threads the pair passes use: `threads` (at most numba's thread count of the
-    calling thread, which `sphshock run --threads` sets) from PARALLEL_MIN_PARTICLES
-    particles on, else 1. Also 1 under Numba's `workqueue` threading layer, which aborts
-    when two Python threads launch parallel kernels at once (the workflow runs cases on
-    threads of one process); `omp` and `tbb` allow it."""
-    if threads <= 1 or particles < PARALLEL_MIN_PARTICLES:
-        return 1
-    import numba
-
-    if _threading_layer() == "workqueue":
-        return 1
-    return max(1, min(threads, numba.get_num_threads()))
-
-
-def _threading_layer() -> str:
-    """Numba's threading layer (chosen when a parallel kernel first runs)."""
-    import numba
-
-    try:
-        return numba.threading_layer()
-    except ValueError:  # no parallel kernel has run yet in this process
-        kernels.add_parts(np.zeros((1, 1)), np.zeros(1))
-        return numba.threading_layer()
-
-
 def _advance(
     state: _State, dt: float, nsteps: int, flags, t=0.0, t_out=0.0, cfl=None
 ) -> tuple[int, int, int, float]:
@@ -418,7 +380,6 @@ def _advance(
             state.h,
             state.drho,
             state.du,
-            state.threads,
             *flags,
         )
         total += steps

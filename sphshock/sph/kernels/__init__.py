@@ -3,8 +3,7 @@
 - `pairs`: the Gaussian kernel (17), the pair list and its exponentials, Omega (12);
 - `paper`: the rates of the paper's scheme, (13), (14), (22), (23) and its variants;
 - `riemann`: the rates of the `riemann` scheme (docs/scheme.md);
-- `step`: one state's rates, the time step, the leapfrog loop and the stability guard;
-- `parallel`: the pair passes of big runs on several threads.
+- `step`: one state's rates, the time step, the leapfrog loop and the stability guard.
 
 Numba's cache checks only the source of the module that defines a cached function, not
 the modules its callees live in: an edit of `riemann.py` would leave the cached `advance`
@@ -40,15 +39,8 @@ def _cache_dir() -> str:
 _user_cache_dir = _numba_config.CACHE_DIR
 _numba_config.CACHE_DIR = _cache_dir()  # read when each cached function is defined
 try:
-    from .pairs import build_pairs, exp_neg, gaussian, new_pair_buffers, omega_sums  # noqa: E402
+    from .pairs import build_pairs, exp_neg, gaussian, new_pair_buffers  # noqa: E402
     from .paper import pair_rates, pressure_gradient, relax_to_spacing_density  # noqa: E402
-    from .parallel import (  # noqa: E402
-        add_parts,
-        parallel_omega_sums,
-        parallel_pair_rates,
-        parallel_riemann_rates,
-        split_by_pairs,
-    )
     from .riemann import riemann_pair_rates  # noqa: E402
     from .step import (  # noqa: E402
         OFF,
@@ -81,7 +73,6 @@ __all__ = [
     "STATUS_ORDER",
     "STATUS_RHO",
     "SWITCHES",
-    "add_parts",
     "advance",
     "build_pairs",
     "check_particle",
@@ -90,15 +81,10 @@ __all__ = [
     "gaussian",
     "new_pair_buffers",
     "new_work_arrays",
-    "omega_sums",
     "pair_rates",
-    "parallel_omega_sums",
-    "parallel_pair_rates",
-    "parallel_riemann_rates",
     "pressure_gradient",
     "relax_to_spacing_density",
     "riemann_pair_rates",
-    "split_by_pairs",
     "state_is_valid",
     "step_length",
     "switch_flags",

@@ -8,7 +8,6 @@ import math
 import numpy as np
 from numba import njit
 
-ON = (1,)  # a compile-time switch, as in `step`
 SQRT_PI = math.sqrt(math.pi)
 INV_SQRT_PI = 1.0 / SQRT_PI
 
@@ -59,7 +58,7 @@ def exp_neg(q2, out, scratch, count):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h, sums=ON):
+def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h):
     """All pairs i < j with |x_i - x_j| < kappa * max(h_i, h_j), their exponentials, Omega.
 
     Particles are ordered in x, so the scan from i stops at the first j beyond
@@ -72,8 +71,7 @@ def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h, sums=ON):
     of eq. (11) and dW/dh = W (2 q^2 - 1)/h for the Gaussian:
         Omega_i = 1 + (1/rho_i) sum_j m_j W_ij(h_i) (2 q_i^2 - 1),  j = i included;
     `omega` then holds the sum (`compute_rates` divides by rho and adds 1). `weights`
-    is m, or m/rho for numerics.omega = volume. With `sums` = OFF the caller sums Omega
-    itself (`omega_sums` in parts, on threads).
+    is m, or m/rho for numerics.omega = volume.
     Returns the number of pairs, or -1 when the buffers are too small.
     """
     pair_start, pair_j, q2i, q2j, ei, ej, scratch = pairs
@@ -102,23 +100,12 @@ def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h, sums=ON):
     pair_start[n] = npairs
     exp_neg(q2i, ei, scratch, npairs)
     exp_neg(q2j, ej, scratch, npairs)
-    if len(variable_h) and len(sums):
-        omega_sums(0, n, inv_h, weights, pairs, omega)
+    if len(variable_h):
+        for i in range(n):
+            total = -weights[i]  # the j = i term: q = 0
+            for k in range(pair_start[i], pair_start[i + 1]):
+                j = pair_j[k]
+                total += weights[j] * ei[k] * (2.0 * q2i[k] - 1.0)
+                omega[j] += weights[i] * ej[k] * (2.0 * q2j[k] - 1.0) * inv_h[j] * INV_SQRT_PI
+            omega[i] += total * inv_h[i] * INV_SQRT_PI
     return npairs
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def omega_sums(lo, hi, inv_h, weights, pairs, omega):
-    """The sums of Omega_i (eq. 12) over the pairs of the particles i in [lo, hi) (each
-    pair adds to i and to j), into `omega` (zeroed here, all N): `build_pairs` for [0, N),
-    `parallel` for parts of it, each into its own `omega`."""
-    pair_start, pair_j, q2i, q2j, ei, ej, _ = pairs
-    for i in range(inv_h.size):
-        omega[i] = 0.0
-    for i in range(lo, hi):
-        total = -weights[i]  # the j = i term: q = 0
-        for k in range(pair_start[i], pair_start[i + 1]):
-            j = pair_j[k]
-            total += weights[j] * ei[k] * (2.0 * q2i[k] - 1.0)
-            omega[j] += weights[i] * ej[k] * (2.0 * q2j[k] - 1.0) * inv_h[j] * INV_SQRT_PI
-        omega[i] += total * inv_h[i] * INV_SQRT_PI

@@ -34,8 +34,6 @@ def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def pair_rates(
-    lo,
-    hi,
     x,
     u,
     p,
@@ -50,6 +48,7 @@ def pair_rates(
     cont,
     p_omega,
     grad_p,
+    renorm,
     alpha_u,
     beta,
     alpha_rho,
@@ -60,9 +59,7 @@ def pair_rates(
     mass_flux,
     delta_diffusion,
 ):
-    """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair, over the
-    pairs of the particles i in [lo, hi) ([0, N) for all; a part of it for one thread,
-    into its own drho and du, which are zeroed here, all N).
+    """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
     Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
     vol = m/rho, cont = rho/Omega, p_omega = p/Omega. Every pair term is added to i and
@@ -74,13 +71,15 @@ def pair_rates(
 
     The dissipative density term: `mass_flux` the paper's (23) (also the `volume` form,
     which `compute_rates` follows with `relax_to_spacing_density`), or `delta_diffusion`
-    the delta-SPH term in pressure form (see below), after `pressure_gradient`.
+    the delta-SPH term in pressure form (see below).
     """
     pair_start, pair_j, _, _, ei, ej, _ = pairs
     for i in range(x.size):
         drho[i] = 0.0
         du[i] = 0.0
-    for i in range(lo, hi):
+    if len(delta_diffusion):
+        pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm)
+    for i in range(x.size):
         drho_i = 0.0
         du_i = 0.0
         for k in range(pair_start[i], pair_start[i + 1]):

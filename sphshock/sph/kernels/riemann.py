@@ -8,8 +8,6 @@ from numba import njit
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def riemann_pair_rates(
-    lo,
-    hi,
     x,
     u,
     p,
@@ -30,8 +28,7 @@ def riemann_pair_rates(
     viscosity,
     mass_flux,
 ):
-    """Rates D rho/Dt and Du/Dt of the `riemann` scheme (docs/scheme.md), pair by pair, over
-    the pairs of the particles i in [lo, hi) (as `pair_rates`: drho and du zeroed, all N).
+    """Rates D rho/Dt and Du/Dt of the `riemann` scheme (docs/scheme.md), pair by pair.
 
     An acoustic Riemann problem at each pair's midpoint (Parshikov & Medin 2002; Rezavand,
     Zhang & Hu 2020), with Z = rho0 c fixed per material and Z_s = Z_i + Z_j:
@@ -57,7 +54,7 @@ def riemann_pair_rates(
     for i in range(n):
         drho[i] = 0.0
         du[i] = 0.0
-    for i in range(lo, hi):
+    for i in range(n):
         drho_i = 0.0
         du_i = 0.0
         z_i = impedance[i]

@@ -13,8 +13,7 @@ import numpy as np
 from numba import njit
 
 from .pairs import INV_SQRT_PI, build_pairs
-from .paper import pair_rates, pressure_gradient, relax_to_spacing_density
-from .parallel import parallel_omega_sums, parallel_pair_rates, parallel_riemann_rates
+from .paper import pair_rates, relax_to_spacing_density
 from .riemann import riemann_pair_rates
 
 ON = (1,)
@@ -82,7 +81,6 @@ def compute_rates(
     work,
     drho,
     du,
-    threads,
     variable_h,
     viscosity,
     mass_flux,
@@ -103,8 +101,6 @@ def compute_rates(
     heavy side next to a large density jump (numerics.omega = volume).
     With `riemann` the rates are those of `riemann_pair_rates` (numerics.scheme = riemann);
     `impedance` (Z = rho0 c per particle) and `layer` (its layer index) are read only then.
-    With `threads` > 1 the Omega sums and the rates run on that many threads (`parallel`:
-    the same pair loops on parts of the particles, each into its own sums, then added).
     Returns the number of pairs, or -1 when the pair buffers are too small.
     """
     p, omega, inv_h, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, distance, _ = work
@@ -118,12 +114,7 @@ def compute_rates(
         inv_rho[i] = 1.0 / rho[i]
         vol[i] = mass[i] * inv_rho[i]
     weights = vol if len(omega_volume) else mass
-    if threads > 1:
-        npairs = build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h, OFF)
-        if npairs >= 0 and len(variable_h):
-            parallel_omega_sums(threads, inv_h, weights, pairs, omega)
-    else:
-        npairs = build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h, ON)
+    npairs = build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h)
     if npairs < 0:
         return npairs
     for i in range(n):
@@ -134,7 +125,7 @@ def compute_rates(
         cont[i] = rho[i] / omega[i]
         p_omega[i] = p[i] / omega[i]
     if len(riemann):
-        args = (
+        riemann_pair_rates(
             x,
             u,
             p,
@@ -155,14 +146,8 @@ def compute_rates(
             viscosity,
             mass_flux,
         )
-        if threads > 1:
-            parallel_riemann_rates(threads, *args)
-        else:
-            riemann_pair_rates(0, n, *args)
         return npairs
-    if len(delta_diffusion):
-        pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm)
-    args = (
+    pair_rates(
         x,
         u,
         p,
@@ -177,6 +162,7 @@ def compute_rates(
         cont,
         p_omega,
         grad_p,
+        renorm,
         alpha_u,
         beta,
         alpha_rho,
@@ -187,10 +173,6 @@ def compute_rates(
         mass_flux,
         delta_diffusion,
     )
-    if threads > 1:
-        parallel_pair_rates(threads, *args)
-    else:
-        pair_rates(0, n, *args)
     if len(spacing_relaxation):
         relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance, drho)
     return npairs
@@ -286,7 +268,6 @@ def advance(
     h,
     drho,
     du,
-    threads,
     variable_h,
     viscosity,
     mass_flux,
@@ -305,7 +286,7 @@ def advance(
     With cfl = 0 every step is `dt` (numerics.dt). With cfl > 0 each step is
     `step_length` of state k, cut so that t_out is hit exactly (a step that would
     leave less than itself is halved first), and the loop stops at t_out.
-    dt_log[s] receives the length of step s of this call. `threads` as in `compute_rates`.
+    dt_log[s] receives the length of step s of this call.
     The predicted state is checked before it is used.
     Returns (steps done, status, particle, t, dt_prev); status -1 asks for larger
     pair buffers.
@@ -345,7 +326,6 @@ def advance(
             work,
             drho,
             du,
-            threads,
             variable_h,
             viscosity,
             mass_flux,
