@@ -24,8 +24,9 @@ rule simulate:
     """One case of the grid. An unstable run still writes its file (status=failed) and exits 0."""
     input:
         # not ancient(): with it, Snakemake 9.27 drops the rest of the DAG when the flag must
-        # be re-made. The flag's content is deterministic, so re-making it (same checksum)
-        # does not make the runs stale; a change of the code or of the case's scene does.
+        # be re-made. Re-making the flag re-makes every run (a changed param of the warm rule
+        # reran all runs of the test sweep, though the flag's bytes were the same), so its
+        # params are only its code: the variants it compiles are fixed, not the grid's.
         warm=rules.warm_numba_cache.output[0],
     output:
         RUN,
