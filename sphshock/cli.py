@@ -42,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     (a workflow job inside Snakemake's process): with --log, a call's text goes to its own
     file."""
     args = build_parser().parse_args(argv)
+    console.set_command(list(sys.argv[1:] if argv is None else argv))
     console.route_warnings()
     # the signal handler can only be set in the main thread; a job in a worker thread is
     # stopped by Snakemake, and its writers leave only hidden temporary files

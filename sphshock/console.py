@@ -4,13 +4,15 @@ A workflow job may run `sphshock.cli.main` inside Snakemake's own process, in a 
 its own, several at once (rules with `run:`, the profile's `force-use-threads`). Its text
 must then reach its own log file, not the terminal and not another job's log. The streams
 are held in a context variable, which every thread has its own of: `to_file(path)` points
-this thread's output at `path`, `out()` and `err()` give the streams to print to. Nothing
-here imports the rest of the package.
+this thread's output at `path`, `out()` and `err()` give the streams to print to. The
+call's command line is held the same way (`set_command`, `command`), for the `history` of
+the files it writes. Nothing here imports the rest of the package.
 """
 
 from __future__ import annotations
 
 import contextlib
+import shlex
 import sys
 import warnings
 from contextvars import ContextVar
@@ -18,6 +20,18 @@ from pathlib import Path
 
 # (stdout, stderr) of this thread's command, or None for the process's own
 _STREAMS: ContextVar[tuple | None] = ContextVar("sphshock_streams", default=None)
+# the command line of this thread's call ("sphshock run ..."), for the files' history
+_COMMAND: ContextVar[str | None] = ContextVar("sphshock_command", default=None)
+
+
+def set_command(argv: list[str]) -> None:
+    """Record this thread's command line (`sphshock` and its arguments)."""
+    _COMMAND.set(shlex.join(["sphshock", *argv]))
+
+
+def command(default: str = "sphshock") -> str:
+    """This thread's command line, as `set_command` recorded it."""
+    return _COMMAND.get() or default
 
 
 def out():

@@ -11,10 +11,13 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import platform
 import subprocess
 import tempfile
 import threading
+from datetime import UTC, datetime
 from functools import cache
+from importlib import metadata
 from pathlib import Path
 
 import xarray as xr
@@ -51,6 +54,33 @@ def code_version() -> str:
     if commit.returncode != 0:
         return __version__
     return f"{__version__}+g{commit.stdout.strip()}{'.dirty' if dirty.stdout.strip() else ''}"
+
+
+# the libraries whose versions every file records (with Python's)
+RECORDED_LIBRARIES = ("numpy", "numba", "xarray", "netCDF4", "pandas", "scipy")
+
+
+@cache
+def software_versions() -> str:
+    """ "Python 3.11.7, numpy 2.4.6, ...": the versions of the libraries that make the files."""
+    versions = [f"Python {platform.python_version()}"]
+    for name in RECORDED_LIBRARIES:
+        try:
+            versions.append(f"{name} {metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            pass
+    return ", ".join(versions)
+
+
+def provenance(command: str) -> dict:
+    """The attributes that say where a file came from: `history` (CF: when, the command
+    line, the version), `date_created` (ACDD, UTC) and `software_versions`."""
+    now = datetime.now(UTC).isoformat(timespec="seconds")
+    return {
+        "history": f"{now}: {command} (sphshock {code_version()})",
+        "date_created": now,
+        "software_versions": software_versions(),
+    }
 
 
 TMP_MARK = ".tmp-"

@@ -1,8 +1,11 @@
 """The command line and the netCDF output: self-describing, atomic, honest about failure."""
 
 import json
+import shlex
 import subprocess
 import sys
+from datetime import UTC, datetime
+from importlib import metadata
 
 import numpy as np
 import pytest
@@ -47,6 +50,15 @@ def test_run_writes_a_self_describing_dataset(tmp_path):
         assert settings["dt"] == 1e-4 and settings["alpha_rho"] == 0.4
         assert set(json.loads(ds.attrs["effects"])) == {"variable_h", "viscosity", "mass_flux"}
         assert ds.attrs["code_version"].startswith(__version__)
+        # provenance: when, the command line of this call, the version, the libraries
+        created = datetime.fromisoformat(ds.attrs["date_created"])
+        assert abs((datetime.now(UTC) - created).total_seconds()) < 600
+        assert ds.attrs["history"] == (
+            f"{ds.attrs['date_created']}: sphshock run zisis2013 --out {out} --quiet "
+            f"{shlex.join(SHORT)} (sphshock {ds.attrs['code_version']})"
+        )
+        for library in ("numpy", "numba", "xarray", "netCDF4"):
+            assert f"{library} {metadata.version(library)}" in ds.attrs["software_versions"]
         assert ds.attrs["n_steps"] == 200 and ds.attrs["particle_steps_per_second"] > 0
         assert ds.attrs["wall_seconds"] > 0
         assert float(ds.total_mass[0]) == pytest.approx(0.5 + 0.2 + 0.1 + 0.2)

@@ -241,6 +241,13 @@ def test_summary_has_the_grid_dimensions_and_finite_errors(sweep):
     ):
         assert sorted(ds[axis].values.tolist()) == sorted({c[k] for c in cases}), axis
     assert int(ds.attrs["n_cases"]) == len(cases)
+    # provenance of a file made inside Snakemake's process: this job's own command line
+    assert (
+        ds.attrs["history"]
+        .split(": ", 1)[1]
+        .startswith("sphshock --log logs/summarize/results/merge.log summarize --merge ")
+    ), ds.attrs["history"]
+    assert "numba " in ds.attrs["software_versions"] and ds.attrs["date_created"]
     assert np.isfinite(ds["job_wall_seconds"]).sum() == len(cases)
     assert np.isfinite(ds["particle_steps_per_second"]).sum() == len(cases)
     # the run made to fail is recorded as unstable; the sweep went on

@@ -14,7 +14,8 @@ import platform
 import numpy as np
 import xarray as xr
 
-from sphshock.io import code_version
+from sphshock.console import command
+from sphshock.io import code_version, provenance
 
 from .solver import RunResult
 
@@ -121,6 +122,7 @@ def run_attributes(result: RunResult) -> dict:
         "Conventions": "CF-1.10",
         "source": f"sphshock {code_version()} (Zisis & van der Linden 2013 SPH scheme)",
         "code_version": code_version(),
+        **provenance(command("sphshock run")),
         "scene_name": scene.name,
         "scene": scene.to_yaml(),
         "settings": json.dumps(

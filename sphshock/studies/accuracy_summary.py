@@ -3,7 +3,6 @@ fits, fronts and cheapest settings, the effect runs, the dataset and its text ta
 
 from __future__ import annotations
 
-import datetime
 from pathlib import Path
 
 import numpy as np
@@ -438,7 +437,8 @@ def build(
 def finish(
     ds: xr.Dataset, variable: str, target: str, margin_h: float, summary: xr.Dataset | None = None
 ) -> xr.Dataset:
-    from sphshock.io import code_version
+    from sphshock.console import command
+    from sphshock.io import code_version, provenance
 
     for name, (long_name, units) in COST_VARIABLES.items():
         if name in ds:
@@ -485,8 +485,7 @@ def finish(
         "title": "sphshock accuracy and cost: work-precision, convergence, cost of each effect",
         "Conventions": "CF-1.10",
         "source": f"sphshock {code_version()} (sphshock accuracy summarize)",
-        "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
-        " sphshock accuracy summarize",
+        **provenance(command("sphshock accuracy summarize")),
         "variable": variable,
         "target_measure": target,
         "cost_measure": ds.attrs.get("cost_measure", "wall_seconds"),

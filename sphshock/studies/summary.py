@@ -25,7 +25,6 @@ This module computes no physics: the errors come from `sphshock.analysis.plateau
 
 from __future__ import annotations
 
-import datetime
 import math
 import re
 import traceback
@@ -425,14 +424,14 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
         var.attrs.setdefault("long_name", name.replace("_", " "))
         var.attrs.setdefault("units", "1")
     completed = ds["completed"].values.astype(float)
-    from sphshock.io import code_version
+    from sphshock.console import command
+    from sphshock.io import code_version, provenance
 
     ds.attrs = {
         "title": "sphshock parameter study: plateau errors, cost and stability per case",
         "Conventions": "CF-1.10",
         "source": f"sphshock {code_version()} (sphshock summarize)",
-        "history": f"{datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')}"
-        " sphshock summarize",
+        **provenance(command("sphshock summarize")),
         "dimensions_note": "layout, n_per_length, Ca_ratio, impedance_ratio, scheme, "
         "mass_flux_form and "
         "alpha_rho are the grid axes; combinations that were not run are NaN (empty strings). "
