@@ -233,8 +233,8 @@ print(json.dumps({"misses": sum(kernels.advance._cache_misses.values()),
 
 @pytest.mark.slow
 def test_two_cold_processes_compile_once_and_agree(tmp_path):
-    """Two processes started at once on an empty Numba cache: the file lock of
-    `solver.warm_up` makes one compile the kernel and the other load what it wrote
+    """Two processes started at once on an empty Numba cache: the compile lock of
+    `sphshock.numba_cache` makes one compile the kernel and the other load what it wrote
     (Numba's own counters: one cache miss, one hit), with identical results."""
     import json
     import os

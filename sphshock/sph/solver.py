@@ -8,16 +8,12 @@ and keeps every output reached before.
 
 from __future__ import annotations
 
-import fcntl
 import math
-import os
 import resource
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from functools import cached_property
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -520,23 +516,15 @@ _WARM = set()
 
 def warm_up(flags) -> float:
     """Compile (or load from Numba's cache) the kernel for one effect combination.
-
-    Holds an exclusive file lock meanwhile, so that processes starting at once
-    compile one after the other and the later ones load the cache the first one
-    wrote, instead of all compiling and writing it together. Returns the seconds
-    spent.
+    Processes starting at once compile one after the other and the later ones load what
+    the first one wrote: every compile of a cached kernel holds the lock of
+    `sphshock.numba_cache` in the cache directory. Returns the seconds spent.
     """
     key = tuple(len(f) for f in flags)
     if key in _WARM:
         return 0.0
     start = time.perf_counter()
-    lock_path = Path(tempfile.gettempdir()) / f"sphshock-numba-{os.getuid()}.lock"
-    with open(lock_path, "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            _tiny_run(flags)
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+    _tiny_run(flags)
     _WARM.add(key)
     return time.perf_counter() - start
 

@@ -21,8 +21,8 @@ def warm_usual_kernels(out: str | Path | None = None) -> dict:
     The usual combinations are those of the paper's benchmark (zisis2013) under each scheme:
     nearly every case of the studies runs one of them. Compiling them (about 3 s each from
     a cold cache) before the simulations start means that those jobs only read the cache;
-    a case of another combination compiles it on first use (about 3 s), and
-    `solver.warm_up` holds a file lock meanwhile, so jobs never write the cache together.
+    a case of another combination compiles it on first use (about 3 s), holding the lock
+    of `sphshock.numba_cache`, so jobs never write the cache together.
     The list is fixed, not taken from the grid: re-making the flag re-makes every run
     that depends on it. `out`, if given, is a flag file naming the variants (no timings:
     see `io.write_flag`).
