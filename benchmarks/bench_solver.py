@@ -37,14 +37,12 @@ from numba import njit
 from sphshock.scene import load_scene
 from sphshock.sph import allpairs
 from sphshock.sph.effects import plan_effects
-from sphshock.sph.kernels import (
-    SWITCHES,
-    compute_rates,
-    pair_rates,
-    riemann_pair_rates,
-    step_length,
-)
-from sphshock.sph.solver import _State, kernel_flags, make_particles, run
+from sphshock.sph.kernels import SWITCHES, rates, step_length
+from sphshock.sph.kernels.paper import pair_rates
+from sphshock.sph.kernels.riemann import riemann_pair_rates
+from sphshock.sph.run_state import RunState
+from sphshock.sph.schemes import scheme_for
+from sphshock.sph.solver import make_particles, run
 
 RESULTS = Path(__file__).parent / "results"
 
@@ -140,28 +138,32 @@ def interleaved(timers: dict, rounds: int) -> dict:
 
 
 @njit
-def _loop_pair_rates(reps, args, flags):
+def _loop_pair_rates(reps, x, stage, fixed, work, pairs, par, sw):
     for _ in range(reps):
-        pair_rates(*args, *flags)
+        pair_rates(x, stage, fixed, work, pairs, par, sw)
 
 
 @njit
-def _loop_riemann_pair_rates(reps, args, flags):
+def _loop_riemann_pair_rates(reps, x, stage, fixed, work, pairs, par, sw):
     for _ in range(reps):
-        riemann_pair_rates(*args, *flags)
+        riemann_pair_rates(x, stage, fixed, work, pairs, par, sw)
 
 
 @njit
-def _loop_step_length(reps, u, h, sound, du, pairs, cfl, approach):
+def _loop_step_length(reps, stage, pairs, contacts, cfl, approach):
     smallest = np.inf
     for _ in range(reps):
-        smallest = min(smallest, step_length(u, h, sound, du, pairs, cfl, approach))
+        length = step_length(
+            stage.u, stage.h, stage.sound, stage.du, pairs.start, pairs.j, contacts, contacts,
+            cfl, approach,
+        )  # fmt: skip
+        smallest = min(smallest, length)
     return smallest
 
 
 def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, dict]:
     """Timers (ns per particle per call) of the pair kernels alone, on one state: the paper
-    run's state at KERNEL_STATE_TIME, its rates' inputs prepared by `compute_rates` with
+    run's state at KERNEL_STATE_TIME, its rates' inputs prepared by `kernels.rates` with
     each scheme's own switches and parameters. Returns (timers, facts)."""
     base = [f"n_per_length={n_per_length}", f"t_end={KERNEL_STATE_TIME}", "output_times=[]"]
     scenes = {name: load_scene("zisis2013", base + VARIANTS[name]) for name in VARIANTS}
@@ -169,42 +171,25 @@ def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, d
     prepared = {}
     for name in ("paper", "riemann"):
         scene = scenes[name]
-        plan = plan_effects(scene)
-        state = _State(make_particles(scene), scene)
-        flags = kernel_flags(plan, scene.numerics)
-        x, u, rho = (snapshot[k].copy() for k in ("x", "u", "rho"))
-        h = state.h.copy()
-        per_particle = (state.mass, state.rho0, state.inv_ca, state.sound, state.impedance)
-        buffers = (state.pairs, state.work, state.drho, state.du)
-        npairs = compute_rates(
-            x, u, rho, h, *per_particle, state.layer, *state.params, *buffers, *flags
-        )
+        scheme = scheme_for(scene.numerics, plan_effects(scene))
+        state = RunState(make_particles(scene), scene, scheme)
+        stage = state.stage._replace(**{k: snapshot[k].copy() for k in ("u", "rho")})
+        x = snapshot["x"].copy()
+        sw = state.switches
+        npairs = rates(
+            x, stage, state.fixed, state.work, state.pairs, state.bodies, state.params, sw,
+            sw.riemann, sw.total_lagrangian,
+        )  # fmt: skip
         if npairs < 0:
             raise SystemExit("benchmark: pair buffers too small")
-        prepared[name] = (state, flags, x, u, rho, h, npairs)
+        prepared[name] = (state, stage, x, npairs)
 
     count = prepared["paper"][2].size
     reps = max(1, int(target_calls / count))
 
-    def paper_args():
-        state, flags, x, u, rho, h, _ = prepared["paper"]
-        p, _, _, grad, inv_rho, vol, cont, p_omega, grad_p, renorm, _ = state.work
-        _, _, alpha_u, beta, alpha_rho = state.params
-        per_particle = (x, u, p, state.sound, state.mass, rho, h, state.inv_ca, grad, inv_rho)
-        per_particle += (vol, cont, p_omega, grad_p, renorm)
-        args = (*per_particle, alpha_u, beta, alpha_rho, state.pairs, state.drho, state.du)
-        _, viscosity, mass_flux, _, delta_diffusion, _, _ = flags
-        return args, (viscosity, mass_flux, delta_diffusion)
-
-    def riemann_args():
-        state, flags, x, u, _, _, _ = prepared["riemann"]
-        p, _, _, grad, inv_rho, vol, cont, p_omega, _, _, _ = state.work
-        _, _, alpha_u, beta, alpha_rho = state.params
-        per_particle = (x, u, p, grad, inv_rho, vol, cont, p_omega, state.impedance, state.layer)
-        per_particle += (state.sound,)
-        args = (*per_particle, alpha_u, beta, alpha_rho, state.pairs, state.drho, state.du)
-        _, viscosity, mass_flux, _, _, _, _ = flags
-        return args, (viscosity, mass_flux)
+    def args(name):
+        state, stage, x, _ = prepared[name]
+        return x, stage, state.fixed, state.work, state.pairs, state.params, state.switches
 
     def timed(call):
         def timer():
@@ -214,23 +199,21 @@ def kernel_timers(n_per_length: int, target_calls: float = 2e6) -> tuple[dict, d
 
         return timer
 
-    p_args, p_flags = paper_args()
-    r_args, r_flags = riemann_args()
-    state, _, _, u, _, h, _ = prepared["riemann"]
+    state, stage, _, _ = prepared["riemann"]
+    none = np.zeros(0, np.int64)
     timers = {
-        "paper": timed(lambda: _loop_pair_rates(reps, p_args, p_flags)),
-        "riemann": timed(lambda: _loop_riemann_pair_rates(reps, r_args, r_flags)),
+        "paper": timed(lambda: _loop_pair_rates(reps, *args("paper"))),
+        "riemann": timed(lambda: _loop_riemann_pair_rates(reps, *args("riemann"))),
         "step_length": timed(
-            lambda: _loop_step_length(
-                reps, u, h, state.sound, state.du, state.pairs, 0.1, state.work[11]
-            )
+            lambda: _loop_step_length(reps, stage, state.pairs, none, 0.1, state.work.approach)
         ),
     }
     facts = {
-        "pairs": prepared["paper"][6],
+        "pairs": prepared["paper"][3],
         "calls_per_timing": reps,
         "switches": {
-            name: [s for s, flag in zip(SWITCHES, prepared[name][1]) if flag] for name in prepared
+            name: [s for s in SWITCHES if getattr(prepared[name][0].switches, s)]
+            for name in prepared
         },
     }
     return timers, facts

@@ -148,7 +148,7 @@ def test_uniform_state_at_rest_does_not_move():
 def test_pair_buffer_overflow_is_reported_not_written_past():
     x, u, rho, mass, rho0, Ca = random_state(n=30)
     h = 1.2 * mass / rho
-    tiny = kernels.new_pair_buffers(30, 3)
+    tiny = kernels.state.new_pairs(30, 3)
     npairs = kernels.build_pairs(x, h, 1 / h, 4.0, mass, tiny, np.zeros(30), kernels.ON)
     assert npairs == -1
 
@@ -469,14 +469,14 @@ def test_riemann_in_one_material_without_chi_or_viscosity_is_eqs_13_and_14():
                 assert np.array_equal(got[2], want[2])  # the same sum of Omega
 
 
-def test_switch_flags_take_exactly_the_named_switches():
+def test_switches_take_exactly_the_named_switches():
     on = dict.fromkeys(kernels.SWITCHES, True)
-    assert kernels.switch_flags(on) == (kernels.ON,) * len(kernels.SWITCHES)
-    flags = kernels.switch_flags({**on, "viscosity": False})
-    assert flags[kernels.SWITCHES.index("viscosity")] == kernels.OFF
+    assert tuple(kernels.state.switches(**on)) == (kernels.ON,) * len(kernels.SWITCHES)
+    flags = kernels.state.switches(**{**on, "viscosity": False})
+    assert flags.viscosity == kernels.OFF
     for wrong in ({k: v for k, v in on.items() if k != "viscosity"}, {**on, "viscosty": True}):
         with pytest.raises(ValueError, match="give exactly"):
-            kernels.switch_flags(wrong)
+            kernels.state.switches(**wrong)
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,4 @@
-"""The same SPH rates as `kernels.compute_rates`, written plainly over all pairs in NumPy.
+"""The same SPH rates as `kernels.rates`, written plainly over all pairs in NumPy.
 
 O(N^2) in time and memory: a transcription of eqs. (11)-(15), (21)-(23) (`rates`, the
 paper's scheme) and of the pair Riemann rates of the `riemann` scheme (`riemann_rates`)
@@ -151,7 +151,7 @@ def riemann_rates(x, u, rho, mass, rho0, Ca, layer, **settings):
 def state_rates(state: dict, particles, numerics, plan, terms=False):
     """The rates of a solver state (x, u, rho, h) with a scene's particles, numerics and
     effects plan, by numerics.scheme (`rates` or `riemann_rates`; the riemann scheme reads
-    particles.layer and ignores the plan's mass-flux form): what `kernels.compute_rates`
+    particles.layer and ignores the plan's mass-flux form): what `kernels.rates`
     evaluates on the same state. `terms`: for riemann, the pair terms instead."""
     state_args = (
         state["x"],

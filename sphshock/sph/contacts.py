@@ -1,5 +1,6 @@
 """The bodies and contacts of total-Lagrangian SPH (numerics.tension = total_lagrangian),
-set up once from the t = 0 lattice; the kernels are in `kernels.lagrangian`.
+set up once from the t = 0 lattice; the kernels are in `kernels.lagrangian`, the time loop
+`kernels.step.advance`.
 
 Every layer is a body: its pairs (|X_ij| < kappa h0, h0 = eta dx, both in the body), their
 reference gradients g0_ij and 1/L_i are fixed here (Bonet & Kulasegaram 2000; Belytschko et
@@ -21,66 +22,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels
+from .kernels import state
 
 SQPI = math.sqrt(math.pi)
 
 
 @dataclass
 class Bodies:
-    """The fixed pairs (CSR, i < j) and the contacts, as the kernel takes them."""
+    """The bodies of a run: the kernels' `kernels.state.Bodies` (the fixed pairs in CSR,
+    i < j, and the contacts with their state) and what the output says of them."""
 
+    kernel: state.Bodies
     body: np.ndarray  # body (= layer) index per particle
-    vol0: np.ndarray  # V0 = m/rho0
-    inv_l: np.ndarray  # 1/L_i
-    pair_start: np.ndarray
-    pair_j: np.ndarray
-    g0: np.ndarray  # dW(X_i - X_j, h0)/dX_i, > 0
-    edge_start: np.ndarray  # contact c: edge_idx[edge_start[c]:edge_start[c + 1]]
-    edge_idx: np.ndarray
-    edge_s: np.ndarray
-    sigma: np.ndarray
-    gap0: np.ndarray
-    push: np.ndarray  # bool: push (unilateral) or bond
-    left: np.ndarray  # the last particle of the left body
-    right: np.ndarray  # the first particle of the right body
-    closed: np.ndarray  # state: the contact is closed
-    lam: np.ndarray  # state: the contact pressure of the last step
-    gap: np.ndarray  # state: the face gap G before the last drift
-    after: np.ndarray  # state: G after the last drift
-    F: np.ndarray  # work arrays of the kernel
-    p_l: np.ndarray
-    approach: np.ndarray
     kinds: tuple  # "bond" | "push" per contact
     layers: tuple  # (left layer, right layer) per contact
 
-    def kernel_arguments(self) -> tuple:
-        """From vol0 to the work arrays, in the order of `kernels.advance_tl`."""
-        return (
-            self.vol0,
-            self.inv_l,
-            self.pair_start,
-            self.pair_j,
-            self.g0,
-            self.edge_start,
-            self.edge_idx,
-            self.edge_s,
-            self.sigma,
-            self.gap0,
-            self.push,
-            self.left,
-            self.right,
-            self.closed,
-            self.lam,
-            self.gap,
-            self.after,
-            self.F,
-            self.p_l,
-            self.approach,
-        )
-
     def snapshot(self) -> dict:
-        return {"lam": self.lam.copy(), "gap": self.gap.copy(), "closed": self.closed.copy()}
+        k = self.kernel
+        return {"lam": k.lam.copy(), "gap": k.gap.copy(), "closed": k.closed.copy()}
 
 
 def fixed_pairs(X: np.ndarray, body: np.ndarray, h0: float, kappa: float):
@@ -158,8 +117,7 @@ def build_bodies(particles, scene) -> Bodies:
         gaps.append(between)
         pairs.append((k, k + 1))
     nc = len(sigma)
-    return Bodies(
-        body=body,
+    kernel = state.Bodies(
         vol0=vol0,
         inv_l=inv_l,
         pair_start=pair_start,
@@ -177,47 +135,5 @@ def build_bodies(particles, scene) -> Bodies:
         lam=np.zeros(nc),
         gap=np.array(gaps, float),
         after=np.array(gaps, float),
-        F=np.ones(n),
-        p_l=np.zeros(n),
-        approach=np.zeros(n),
-        kinds=tuple(kinds),
-        layers=tuple(pairs),
     )
-
-
-def advance_bodies(state, dt, nsteps, viscosity, t, t_out, cfl):
-    """`solver._advance` of a total-Lagrangian run: `kernels.advance_tl` on the solver's state
-    (fixed pairs, no buffers to grow). Returns (steps, status, particle, t)."""
-    num = state.params
-    dt_log = np.zeros(nsteps)
-    steps, status, bad, t, dt_prev = kernels.advance_tl(
-        state.x,
-        state.rho_half,
-        state.u_half,
-        state.drho_prev,
-        state.du_prev,
-        state.dt_prev,
-        dt,
-        nsteps,
-        t,
-        t_out,
-        cfl or 0.0,
-        dt_log,
-        state.mass,
-        state.rho0,
-        state.inv_ca,
-        state.sound,
-        state.impedance,
-        num[0],  # eta
-        num[2],  # alpha_u
-        num[3],  # beta
-        *state.bodies.kernel_arguments(),
-        state.rho,
-        state.u,
-        state.h,
-        state.du,
-        viscosity,
-    )
-    state.dt_prev = dt_prev
-    state.dt_log.append(dt_log[:steps])
-    return steps, status, bad, t
+    return Bodies(kernel=kernel, body=body, kinds=tuple(kinds), layers=tuple(pairs))

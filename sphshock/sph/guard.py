@@ -30,7 +30,7 @@ class Diagnostics:
     h_min: float
     h_max: float
     # with the energy equation: sum m (u^2/2 + e) of the half-step state, which the
-    # compatible update (kernels.energy) conserves to round-off
+    # compatible update (kernels.riemann) conserves to round-off
     energy_leapfrog: float = math.nan
 
 
@@ -55,8 +55,8 @@ def diagnostics(state: dict, particles, t: float, step: int, leapfrog=None) -> D
         h_min=float(state["h"].min()),
         h_max=float(state["h"].max()),
         energy_leapfrog=(
-            float(np.sum(m * (0.5 * leapfrog.u_half**2 + leapfrog.energy.e_half)))
-            if leapfrog is not None and leapfrog.energy is not None
+            leapfrog.energy_leapfrog
+            if leapfrog is not None and leapfrog.energy_leapfrog is not None
             else math.nan
         ),
     )
@@ -64,7 +64,8 @@ def diagnostics(state: dict, particles, t: float, step: int, leapfrog=None) -> D
 
 def step_failure(status, bad, state, particles, scene: Scene, t, step) -> dict:
     quantity = kernels.STATUS_NAMES[status]
-    values = {"x": state.x[bad], "rho": state.rho[bad], "u": state.u[bad], "h": state.h[bad]}
+    stage = state.stage
+    values = {"x": state.lf.x[bad], "rho": stage.rho[bad], "u": stage.u[bad], "h": stage.h[bad]}
     material = scene.material_names[particles.material[bad]]
     detail = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
     message = (

@@ -11,8 +11,8 @@ from sphshock.io import write_flag
 from sphshock.scene import SCHEMES, load_scene
 
 from .effects import plan_effects
-from .kernels import SWITCHES
-from .solver import kernel_flags, warm_up
+from .schemes import scheme_for
+from .solver import warm_up
 
 
 def warm_usual_kernels(out: str | Path | None = None) -> dict:
@@ -31,11 +31,8 @@ def warm_usual_kernels(out: str | Path | None = None) -> dict:
     start = time.perf_counter()
     for scheme in SCHEMES:
         scene = load_scene("zisis2013", [f"numerics.scheme={scheme}"])
-        flags = kernel_flags(plan_effects(scene), scene.numerics)
-        name = ",".join(
-            f"{switch}={'on' if flag else 'off'}" for switch, flag in zip(SWITCHES, flags)
-        )
-        timings[name] = warm_up(flags)
+        variant = scheme_for(scene.numerics, plan_effects(scene))
+        timings[variant.variant()] = warm_up(variant)
     if out:
         write_flag({"numba": numba.__version__, "variants": sorted(timings)}, out)
     return {"total_seconds": time.perf_counter() - start, "variants": timings}

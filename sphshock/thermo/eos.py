@@ -234,3 +234,16 @@ def eos_state(kind, params, rho, e):
         )
     # the spall (or cavitation) cut-off: no tension beyond the material's p_min
     return max(p, params[P_MIN]), max(c, SOUND_FLOOR * params[C_REF])
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def barotropic_pressure(rho, rho0, inv_ca):
+    """p = (rho - rho0)/Ca of the paper's model (eq. 15), as the SPH kernels compute it."""
+    return (rho - rho0) * inv_ca
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def eos_states(kind, params, rho, e, p, c):
+    """`eos_state` of every particle into p and c."""
+    for i in range(rho.size):
+        p[i], c[i] = eos_state(kind[i], params[i], rho[i], e[i])

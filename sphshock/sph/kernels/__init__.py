@@ -1,11 +1,14 @@
-"""The Numba kernels of the SPH solver: pairs, the schemes' rates, the time loop.
+"""The Numba kernels of the SPH solver: the named state, pairs, the schemes' rates, the loop.
 
+- `state`: the named groups of arrays the kernels share, and the compile-time switches;
 - `pairs`: the Gaussian kernel (17), the pair list and its exponentials, Omega (12);
 - `paper`: the rates of the paper's scheme, (13), (14), (22), (23) and its variants;
-- `riemann`: the rates of the `riemann` scheme (docs/scheme.md);
-- `step`: one state's rates, the time step, the leapfrog loop and the stability guard;
+- `riemann`: the rates of the `riemann` scheme (docs/scheme.md), barotropic or with the
+  internal-energy equation and its compatible update;
+- `spacing`: the density relaxed to the particle spacing;
 - `lagrangian`: total-Lagrangian SPH with contacts between bodies (numerics.tension);
-- `energy`: the riemann scheme with the internal-energy equation, for p(rho, e).
+- `step`: the one leapfrog loop and its hooks (predict, rates, step length, kick), the
+  stability guard.
 
 Numba's cache checks only the source of the module that defines a cached function, not
 the modules its callees live in: an edit of `riemann.py` would leave the cached `advance`
@@ -43,28 +46,22 @@ def _cache_dir() -> str:
 _user_cache_dir = _numba_config.CACHE_DIR
 _numba_config.CACHE_DIR = _cache_dir()  # read when each cached function is defined
 try:
-    from .energy import advance_energy, compute_energy_rates, eos_state  # noqa: E402
-    from .lagrangian import advance_tl, deformation, solve_contacts, tl_rates  # noqa: E402
-    from .pairs import build_pairs, exp_neg, gaussian, new_pair_buffers  # noqa: E402
-    from .paper import pair_rates, pressure_gradient, relax_to_spacing_density  # noqa: E402
-    from .riemann import riemann_pair_rates  # noqa: E402
+    from . import state  # noqa: E402
+    from .pairs import build_pairs, exp_neg, gaussian  # noqa: E402
+    from .state import OFF, ON, SWITCHES  # noqa: E402
     from .step import (  # noqa: E402
-        OFF,
-        ON,
         STATUS_H,
         STATUS_NAMES,
         STATUS_NONFINITE,
         STATUS_OK,
         STATUS_ORDER,
+        STATUS_PAIRS_FULL,
         STATUS_RHO,
-        SWITCHES,
         advance,
         check_particle,
-        compute_rates,
-        new_work_arrays,
+        rates,
         state_is_valid,
         step_length,
-        switch_flags,
     )
 finally:
     _numba_config.CACHE_DIR = _user_cache_dir
@@ -77,28 +74,16 @@ __all__ = [
     "STATUS_NONFINITE",
     "STATUS_OK",
     "STATUS_ORDER",
+    "STATUS_PAIRS_FULL",
     "STATUS_RHO",
     "SWITCHES",
     "advance",
-    "advance_energy",
-    "advance_tl",
     "build_pairs",
     "check_particle",
-    "compute_energy_rates",
-    "compute_rates",
-    "deformation",
-    "eos_state",
     "exp_neg",
     "gaussian",
-    "new_pair_buffers",
-    "new_work_arrays",
-    "pair_rates",
-    "pressure_gradient",
-    "relax_to_spacing_density",
-    "riemann_pair_rates",
-    "solve_contacts",
+    "rates",
+    "state",
     "state_is_valid",
     "step_length",
-    "switch_flags",
-    "tl_rates",
 ]

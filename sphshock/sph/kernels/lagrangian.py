@@ -30,11 +30,7 @@ section 1 "Bodies and contacts"). `push` contacts take lambda >= 0: an open cont
 open while its faces would not meet after the drift, a closed one opens when it would pull.
 """
 
-import math
-
 from numba import njit
-
-from .step import STATUS_OK, check_particle, state_is_valid
 
 # Block Gauss-Seidel sweeps over the contacts (contacts share particles only in layers
 # thinner than two kernel supports; otherwise one sweep is exact).
@@ -45,8 +41,10 @@ GAP_TOLERANCE = 1e-12
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def deformation(x, pair_start, pair_j, g0, vol0, inv_l, F):
+def deformation(x, bodies, F):
     """F_i = (1/L_i) sum_j V0_j (x_j - x_i) g0_ij over the fixed pairs (i < j stored once)."""
+    pair_start, pair_j, g0 = bodies.pair_start, bodies.pair_j, bodies.g0
+    vol0, inv_l = bodies.vol0, bodies.inv_l
     n = x.size
     for i in range(n):
         F[i] = 0.0
@@ -63,27 +61,16 @@ def deformation(x, pair_start, pair_j, g0, vol0, inv_l, F):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def tl_rates(
-    u,
-    F,
-    mass,
-    rho0,
-    inv_ca,
-    impedance,
-    vol0,
-    inv_l,
-    alpha_u,
-    beta,
-    pair_start,
-    pair_j,
-    g0,
-    rho,
-    p_l,
-    du,
-    viscosity,
-):
+def tl_rates(stage, fixed, work, bodies, par, sw):
     """rho = rho0/F and Du/Dt of the total-Lagrangian momentum equation (module docstring);
-    p_l receives P/L = -p/L per particle. Pi only with `viscosity`."""
+    `work.p_l` receives P/L = -p/L per particle. Pi only with `viscosity`."""
+    u, rho, impedance, du = stage.u, stage.rho, stage.impedance, stage.du
+    mass, rho0, inv_ca = fixed.mass, fixed.rho0, fixed.inv_ca
+    F, p_l = work.F, work.p_l
+    vol0, inv_l, pair_start, pair_j, g0 = (
+        bodies.vol0, bodies.inv_l, bodies.pair_start, bodies.pair_j, bodies.g0
+    )  # fmt: skip
+    alpha_u, beta = par.alpha_u, par.beta
     n = u.size
     for i in range(n):
         rho[i] = rho0[i] / F[i]
@@ -95,7 +82,7 @@ def tl_rates(
         for k in range(pair_start[i], pair_start[i + 1]):
             j = pair_j[k]
             q = p_l[i] + p_l[j]
-            if len(viscosity):
+            if len(sw.viscosity):
                 w = u[j] - u[i]
                 grow = 0.5 * beta * max(0.0, -w)
                 y_i = z_i + grow * rho[i]
@@ -110,24 +97,7 @@ def tl_rates(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def solve_contacts(
-    x,
-    u_half,
-    du,
-    mass,
-    dt,
-    kick,
-    edge_start,
-    edge_idx,
-    edge_s,
-    sigma,
-    gap0,
-    push,
-    closed,
-    lam,
-    gap,
-    after,
-):
+def solve_contacts(x, u_half, du, mass, dt, kick, bodies):
     """Add each contact's lambda s_k/m_k to du so that after the kick u + kick du and the drift
     x + dt u the gap G of a closed contact is 0 (REPORT.md section 1): with
     rate0 = (sum s u_half + kick sum s du)/sigma and mob = sum s^2/m / sigma,
@@ -135,6 +105,9 @@ def solve_contacts(
     not meet after the drift (G + dt rate0 > 0) gets lambda = 0. Block Gauss-Seidel over the
     contacts. lam, gap, after receive each contact's lambda, G and G after the drift; closed
     its new state."""
+    edge_start, edge_idx, edge_s = bodies.edge_start, bodies.edge_idx, bodies.edge_s
+    sigma, gap0, push = bodies.sigma, bodies.gap0, bodies.push
+    closed, lam, gap, after = bodies.closed, bodies.lam, bodies.gap, bodies.after
     nc = sigma.size
     for c in range(nc):
         lam[c] = 0.0
@@ -172,154 +145,3 @@ def solve_contacts(
             after[c] = g + dt * (rate0 + kick * mob * new)
     for c in range(nc):
         closed[c] = (lam[c] > 0.0 or after[c] <= GAP_TOLERANCE) if push[c] else True
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def tl_step_length(u, h, sound, du, pair_start, pair_j, c_left, c_right, cfl, approach):
-    """`step.step_length` over the fixed pairs plus the two particles facing each other across
-    every contact (the approach of two bodies has no pair)."""
-    n = u.size
-    for i in range(n):
-        approach[i] = 0.0
-    for i in range(n):
-        for k in range(pair_start[i], pair_start[i + 1]):
-            j = pair_j[k]
-            speed = u[i] - u[j]
-            if speed > approach[i]:
-                approach[i] = speed
-            if speed > approach[j]:
-                approach[j] = speed
-    for c in range(c_left.size):
-        a, b = c_left[c], c_right[c]
-        speed = u[a] - u[b]
-        if speed > approach[a]:
-            approach[a] = speed
-        if speed > approach[b]:
-            approach[b] = speed
-    smallest = math.inf
-    for i in range(n):
-        smallest = min(smallest, h[i] / (sound[i] + approach[i]))
-        if du[i] != 0.0:
-            smallest = min(smallest, math.sqrt(h[i] / abs(du[i])))
-    return cfl * smallest
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def advance_tl(
-    x,
-    rho_half,
-    u_half,
-    drho_prev,
-    du_prev,
-    dt_prev,
-    dt,
-    nsteps,
-    t,
-    t_out,
-    cfl,
-    dt_log,
-    mass,
-    rho0,
-    inv_ca,
-    sound,
-    impedance,
-    eta,
-    alpha_u,
-    beta,
-    vol0,
-    inv_l,
-    pair_start,
-    pair_j,
-    g0,
-    edge_start,
-    edge_idx,
-    edge_s,
-    sigma,
-    gap0,
-    push,
-    c_left,
-    c_right,
-    closed,
-    lam,
-    gap,
-    after,
-    F,
-    p_l,
-    approach,
-    rho,
-    u,
-    h,
-    du,
-    viscosity,
-):
-    """Up to `nsteps` leapfrog steps from time t, in place: `step.advance` with the rates of
-    `tl_rates`, rho = rho0/F at every state instead of a density equation, and the contact
-    constraint between the step length and the kick. On return rho_half holds rho0/F of the
-    current x and drho_prev is 0, so that the solver's synchronised state reads rho = rho0/F.
-    Returns (steps done, status, particle, t, dt_prev)."""
-    n = x.size
-    done = nsteps
-    status = STATUS_OK
-    bad = -1
-    for step in range(nsteps):
-        if cfl > 0.0 and t >= t_out:
-            done = step
-            break
-        half = 0.5 * dt_prev
-        deformation(x, pair_start, pair_j, g0, vol0, inv_l, F)
-        for i in range(n):
-            rho[i] = rho0[i] / F[i]
-            u[i] = u_half[i] + half * du_prev[i]
-            h[i] = eta * vol0[i] * F[i]
-        if not state_is_valid(x, rho, u, h):
-            for i in range(n):
-                status = check_particle(x, rho, u, h, i)
-                if status != STATUS_OK:
-                    bad = i
-                    break
-            if status != STATUS_OK:
-                done = step
-                break
-        tl_rates(
-            u,
-            F,
-            mass,
-            rho0,
-            inv_ca,
-            impedance,
-            vol0,
-            inv_l,
-            alpha_u,
-            beta,
-            pair_start,
-            pair_j,
-            g0,
-            rho,
-            p_l,
-            du,
-            viscosity,
-        )
-        if cfl > 0.0:
-            dt = tl_step_length(u, h, sound, du, pair_start, pair_j, c_left, c_right, cfl, approach)
-            remaining = t_out - t
-            if dt >= remaining:
-                dt = remaining
-            elif 2.0 * dt > remaining:
-                dt = 0.5 * remaining
-        kick = 0.5 * (dt_prev + dt)
-        solve_contacts(
-            x, u_half, du, mass, dt, kick, edge_start, edge_idx, edge_s, sigma, gap0, push,
-            closed, lam, gap, after,
-        )  # fmt: skip
-        for i in range(n):
-            u_half[i] += kick * du[i]
-            du_prev[i] = du[i]
-            x[i] += dt * u_half[i]
-        dt_prev = dt
-        dt_log[step] = dt
-        t = t_out if cfl > 0.0 and dt == t_out - t else t + dt
-    deformation(x, pair_start, pair_j, g0, vol0, inv_l, F)
-    for i in range(n):
-        rho_half[i] = rho0[i] / F[i]
-        drho_prev[i] = 0.0
-    return done, status, bad, t, dt_prev

@@ -27,17 +27,6 @@ LN2_LO = 1.90821492927058770002e-10
 EXP_TAYLOR = tuple(1.0 / math.factorial(k) for k in range(12, -1, -1))
 
 
-def new_pair_buffers(n: int, capacity: int) -> tuple:
-    """The pair buffers `build_pairs` fills, for n particles and up to `capacity` pairs:
-    (pair_start, pair_j, q_i^2, q_j^2, exp(-q_i^2), exp(-q_j^2), scratch)."""
-    return (
-        np.empty(n + 1, np.int64),
-        np.empty(capacity, np.int64),
-        *(np.empty(capacity) for _ in range(4)),
-        np.empty(capacity, np.int64),
-    )
-
-
 @njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def exp_neg(q2, out, scratch, count):
     """out[k] = exp(-q2[k]) for k < count, within 2 ulp of libm, as a loop that LLVM
@@ -70,11 +59,13 @@ def build_pairs(x, h, inv_h, kappa, weights, pairs, omega, variable_h):
     With variable_h it also sums the Omega_i of eq. (12), with dh/drho = -h/rho
     of eq. (11) and dW/dh = W (2 q^2 - 1)/h for the Gaussian:
         Omega_i = 1 + (1/rho_i) sum_j m_j W_ij(h_i) (2 q_i^2 - 1),  j = i included;
-    `omega` then holds the sum (`compute_rates` divides by rho and adds 1). `weights`
+    `omega` then holds the sum (`step.rates` divides by rho and adds 1). `weights`
     is m, or m/rho for numerics.omega = volume.
-    Returns the number of pairs, or -1 when the buffers are too small.
+    `pairs` is a `state.Pairs`. Returns the number of pairs, or -1 when the buffers are too
+    small.
     """
-    pair_start, pair_j, q2i, q2j, ei, ej, scratch = pairs
+    pair_start, pair_j, q2i, q2j = pairs.start, pairs.j, pairs.q2i, pairs.q2j
+    ei, ej, scratch = pairs.ei, pairs.ej, pairs.scratch
     n = x.size
     hmax = 0.0
     for i in range(n):

@@ -1,10 +1,10 @@
 """The rates of the paper's scheme: eqs. (13), (14), (22), (23) and their variants.
 
 The dissipative density term comes in three forms (effects.mass_flux_form): the paper's
-(23), (23) with the density relaxed to the particle spacing (`volume`), and delta-SPH.
+(23), (23) with the density relaxed to the particle spacing (`volume`, the relaxation in
+`spacing`), and delta-SPH.
 """
 
-import numpy as np
 from numba import njit
 
 
@@ -13,7 +13,7 @@ def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
     """Renormalised SPH gradient of p (Antuono et al. 2010), for delta-SPH:
     grad p_i = sum_j (p_j - p_i) dW_ij/dx_i V_j / sum_j (x_j - x_i) dW_ij/dx_i V_j,
     exact for linear p, also next to a free end (one-sided neighbours)."""
-    pair_start, pair_j, _, _, ei, ej, _ = pairs
+    pair_start, pair_j, ei, ej = pairs.start, pairs.j, pairs.ei, pairs.ej
     for i in range(x.size):
         grad_p[i] = 0.0
         renorm[i] = 0.0
@@ -33,35 +33,10 @@ def pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def pair_rates(
-    x,
-    u,
-    p,
-    sound,
-    mass,
-    rho,
-    h,
-    inv_ca,
-    grad,
-    inv_rho,
-    vol,
-    cont,
-    p_omega,
-    grad_p,
-    renorm,
-    alpha_u,
-    beta,
-    alpha_rho,
-    pairs,
-    drho,
-    du,
-    viscosity,
-    mass_flux,
-    delta_diffusion,
-):
+def pair_rates(x, stage, fixed, work, pairs, par, sw):
     """Rates D rho/Dt and Du/Dt: eqs. (13), (14), (22) and (23), pair by pair.
 
-    Per particle (from `compute_rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
+    Per particle (`work`, from `step.rates`): grad = 2/(h^3 sqrt(pi)), inv_rho = 1/rho,
     vol = m/rho, cont = rho/Omega, p_omega = p/Omega. Every pair term is added to i and
     subtracted (with the mass of the other particle) from j, so total momentum
     is conserved to round-off. For a pair i < j (x_i < x_j): r = x_j - x_i > 0,
@@ -70,15 +45,23 @@ def pair_rates(
     rates of i are complete then, since its pairs with j < i came before.
 
     The dissipative density term: `mass_flux` the paper's (23) (also the `volume` form,
-    which `compute_rates` follows with `relax_to_spacing_density`), or `delta_diffusion`
-    the delta-SPH term in pressure form (see below).
+    which `step.rates` follows with `spacing.relax_to_spacing`), or `delta_diffusion` the
+    delta-SPH term in pressure form (see below).
     """
-    pair_start, pair_j, _, _, ei, ej, _ = pairs
+    pair_start, pair_j, ei, ej = pairs.start, pairs.j, pairs.ei, pairs.ej
+    u, rho, h, sound, drho, du = stage.u, stage.rho, stage.h, stage.sound, stage.drho, stage.du
+    mass, inv_ca = fixed.mass, fixed.inv_ca
+    p, grad, inv_rho, vol, cont, p_omega = (
+        work.p, work.grad, work.inv_rho, work.vol, work.cont, work.p_omega
+    )  # fmt: skip
+    alpha_u, beta, alpha_rho = par.alpha_u, par.beta, par.alpha_rho
+    viscosity, mass_flux, delta_diffusion = sw.viscosity, sw.mass_flux, sw.delta_diffusion
     for i in range(x.size):
         drho[i] = 0.0
         du[i] = 0.0
     if len(delta_diffusion):
-        pressure_gradient(x, p, vol, pairs, grad, grad_p, renorm)
+        pressure_gradient(x, p, vol, pairs, grad, work.grad_p, work.renorm)
+    grad_p = work.grad_p
     for i in range(x.size):
         drho_i = 0.0
         du_i = 0.0
@@ -132,42 +115,3 @@ def pair_rates(
             du[j] += du_j
         drho[i] += drho_i
         du[i] += du_i
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def relax_to_spacing_density(x, rho, h, mass, rho0, inv_ca, sound, alpha_rho, distance, drho):
-    """The `volume` form: D rho_i/Dt += f_i alpha_rho (c_i/h_i) (m_i/V_i - rho_i).
-
-    In 1D a particle's volume is known from its neighbours: V_i = (x_{i+1} - x_{i-1})/2
-    (one-sided at a free end). The mass flux (23) changes rho without moving particles;
-    this term pulls the evolved density back, within a few h/c, to the density the
-    particle spacing implies (a continuous form of the density re-initialisation of
-    Colagrossi & Landrini 2003), so plateaus are not biased. Next to a material
-    interface the SPH spacing is not uniform even in equilibrium, so there (23) acts
-    alone: f_i ramps from 0 at 2 h_i from the nearest interface to 1 at 4 h_i.
-    """
-    n = x.size
-    if n < 2:
-        return
-    # distance to the nearest material interface (midway between unlike neighbours)
-    last = -np.inf
-    for i in range(n):
-        if i > 0 and (rho0[i - 1] != rho0[i] or inv_ca[i - 1] != inv_ca[i]):
-            last = 0.5 * (x[i - 1] + x[i])
-        distance[i] = x[i] - last
-    last = np.inf
-    for i in range(n - 1, -1, -1):
-        if i < n - 1 and (rho0[i + 1] != rho0[i] or inv_ca[i + 1] != inv_ca[i]):
-            last = 0.5 * (x[i + 1] + x[i])
-        distance[i] = min(distance[i], last - x[i])
-    for i in range(n):
-        weight = min(1.0, max(0.0, 0.5 * distance[i] / h[i] - 1.0))
-        if weight == 0.0:
-            continue
-        if i == 0:
-            volume = x[1] - x[0]
-        elif i == n - 1:
-            volume = x[i] - x[i - 1]
-        else:
-            volume = 0.5 * (x[i + 1] - x[i - 1])
-        drho[i] += weight * alpha_rho * sound[i] / h[i] * (mass[i] / volume - rho[i])
