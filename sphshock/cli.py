@@ -203,7 +203,7 @@ def cmd_plan(args) -> int:
     print(f"outputs at t = {', '.join(f'{t:g}' for t in times)}", file=console.out())
     if scene.has_energy:
         from .exact.real import plan_lines
-        from .scene_quantities import unit_system
+        from .scene.quantities import unit_system
 
         _plan_real_materials(scene, plan_lines, unit_system(scene.units))
     else:
@@ -246,7 +246,7 @@ def cmd_exact(args) -> int:
     from .exact.real import plan_lines, real_exact_dataset
     from .exact.solution import exact_dataset, plateau_table
     from .io import write_netcdf
-    from .scene_quantities import unit_system
+    from .scene.quantities import unit_system
 
     if scene.has_energy:  # real materials: their fans, or the real Godunov reference
         _plan_real_materials(scene, plan_lines, unit_system(scene.units))
@@ -553,7 +553,7 @@ def cmd_impact(args) -> int:
         ds = read_run(args.run)
         from .analysis.impact import impact_measures, measures_text
         from .analysis.plateau_errors import run_scene
-        from .scene_quantities import unit_system
+        from .scene.quantities import unit_system
 
         scene = run_scene(ds)
         faces, rear = impact_measures(ds, scene, args.margin_h)

@@ -1,10 +1,11 @@
 """The package's layers: every import inside `sphshock` runs downwards (read with `ast`).
 
-From the bottom: the base modules (scene, eos, io, sources, checks, console, numba_cache,
-the package itself), then exact, sph, analysis, studies, figures, and the command (cli,
-__main__) on top. A module may import its own layer and those below, never one above. The
-rerun digests of the workflow (`sphshock.sources`) follow the same imports, so the test
-also checks that a simulation's code holds no analysis, study or figure module.
+From the bottom: the base modules (the scene and thermo packages, io, sources, checks,
+console, numba_cache, the package itself), then exact, sph, analysis, studies, figures, and
+the command (cli, __main__) on top. A module may import its own layer and those below,
+never one above. The rerun digests of the workflow (`sphshock.sources`) follow the same
+imports, so the test also checks that a simulation's code holds no analysis, study or
+figure module.
 """
 
 import ast
@@ -18,8 +19,6 @@ PACKAGE = Path(sources.__file__).resolve().parent
 LAYERS = {
     "sphshock": 0,
     "sphshock.scene": 0,
-    "sphshock.scene_quantities": 0,
-    "sphshock.scene_materials": 0,
     "sphshock.eos": 0,
     "sphshock.io": 0,
     "sphshock._version": 0,
@@ -68,6 +67,12 @@ def test_every_module_has_a_layer():
     assert MODULES
     for path in MODULES:
         layer(module_name(path))
+
+
+def test_every_layer_names_a_module():
+    """No entry outlives its module (a module moved into a subpackage leaves none behind)."""
+    stale = [name for name in LAYERS if sources.module_file(name) is None]
+    assert not stale, stale
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))

@@ -396,11 +396,11 @@ def test_a_comment_in_a_figure_module_reruns_only_the_figures(sweep):
 
 
 def test_an_edit_of_a_scene_file_no_case_uses_reruns_nothing(sweep):
-    assert _dry_run_after_edit(sweep, "scenes/gap.yaml") == {}
+    assert _dry_run_after_edit(sweep, "scene/builtin/gap.yaml") == {}
     # a used scene: a comment changes nothing either, a value reruns its cases
-    assert _dry_run_after_edit(sweep, "scenes/zisis2013.yaml") == {}
+    assert _dry_run_after_edit(sweep, "scene/builtin/zisis2013.yaml") == {}
     counts = _dry_run_after_edit(
-        sweep, "scenes/zisis2013.yaml", replace=("alpha_u: 1.0", "alpha_u: 1.1")
+        sweep, "scene/builtin/zisis2013.yaml", replace=("alpha_u: 1.0", "alpha_u: 1.1")
     )
     assert counts["simulate"] == len(expected_cases(merged_config(ROOT / "config" / "test.yaml")))
 

@@ -253,7 +253,7 @@ def real_exact_dataset(scene, t: float, n_points: int = 2001, per_length: int = 
     import xarray as xr
 
     from sphshock.io import file_attributes
-    from sphshock.scene_quantities import unit_system
+    from sphshock.scene.quantities import unit_system
 
     from .godunov_real import real_reference, self_convergence
 

@@ -194,7 +194,7 @@ def run_dataset(result: RunResult, case: dict | None = None) -> xr.Dataset:
 
 def _apply_units(ds: xr.Dataset, scene) -> None:
     """The units of a scene with units (scene.units) on every variable of KINDS."""
-    from sphshock.scene_quantities import unit_system
+    from sphshock.scene.quantities import unit_system
 
     system = unit_system(scene.units)
     if system is None:

@@ -43,7 +43,7 @@ from sphshock.analysis.impact import (
 from sphshock.analysis.plateau_errors import run_scene
 from sphshock.exact.impedance import impact_chain
 from sphshock.scene import SceneError, read_scene_data, scene_from_dict
-from sphshock.scene_quantities import unit_system
+from sphshock.scene.quantities import unit_system
 from sphshock.thermo.materials import load_materials
 
 from .config import StudyError, validated

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import copy
 
-from .thermo.units import UnitSystem
+from ..thermo.units import UnitSystem
 
 # The kind of each quantity of a scene (sphshock.thermo.units.DIMENSIONS).
 MATERIAL_KINDS = {
@@ -119,7 +119,7 @@ def _material(name: str, entry: dict, system, problems: list[str]) -> dict:
     out = dict(entry)
     key = out.get("library")
     if key is not None:
-        from .thermo.materials import material
+        from ..thermo.materials import material
 
         if system is None:
             problems.append(

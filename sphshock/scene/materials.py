@@ -1,9 +1,9 @@
 """A scene's materials: their equations of state and parameters, and the scene's units.
 
-Part of the scene model (`sphshock.scene`, which re-exports these): `Material` is one entry
-of ``materials:``, validated per equation of state (the paper's barotropic (3)/(5), or one of
-`sphshock.thermo.eos`, which need the energy equation), with its reference state, sound
-speed and the inverse of its EoS for a layer's initial (rho, p).
+Part of the scene model (`sphshock.scene` re-exports `Material` and `Units`): `Material` is
+one entry of ``materials:``, validated per equation of state (the paper's barotropic
+(3)/(5), or one of `sphshock.thermo.eos`, which need the energy equation), with its
+reference state, sound speed and the inverse of its EoS for a layer's initial (rho, p).
 """
 
 from __future__ import annotations
@@ -127,7 +127,7 @@ class Material(StrictModel):
         """The EoS as the compiled loops take it (`thermo.eos.eos_state`): its kind and a row
         of N_PARAMS numbers, its own parameters first, then the reference sound speed (the
         floor of c) at C_REF and p_min (-inf without one) at P_MIN."""
-        from .thermo import eos as thermo_eos
+        from ..thermo import eos as thermo_eos
 
         own = {
             "barotropic": (thermo_eos.BAROTROPIC, (self.rho0, 1.0 / self.Ca)),
@@ -156,10 +156,10 @@ class Material(StrictModel):
     def energy(self, rho: float, p: float) -> float:
         """The specific internal energy at (rho, p): the inverse of the EoS (barotropic:
         the elastic energy of the paper's model, sphshock.eos)."""
-        from .thermo import eos as thermo_eos
+        from ..thermo import eos as thermo_eos
 
         if self.eos == "barotropic":
-            from . import eos
+            from .. import eos
 
             return float(eos.specific_energy(rho, self.rho0, self.Ca))
         if self.eos == "mie_gruneisen":
@@ -172,7 +172,7 @@ class Material(StrictModel):
 
     def sound_speed(self, rho: float, p: float) -> float:
         """c at (rho, p)."""
-        from .thermo import eos as thermo_eos
+        from ..thermo import eos as thermo_eos
 
         if self.eos == "barotropic":
             return 1.0 / math.sqrt(self.Ca)

@@ -1,37 +1,27 @@
-"""Scenes: parse, validate, override and list them.
+"""The scene model: a scene, its layers, its numerical settings and its effects.
 
-A scene is a YAML document naming its materials,
-its layers, the resolution, the times and the numerical settings. Built-in
-scenes are YAML files in ``sphshock/scenes/``; any other scene is a path.
-
-Everything is checked before any work starts. Each problem becomes one line
-naming the field and the fix; all problems of a scene are reported together
-in one `SceneError`.
+A scene names its materials (`materials`), its layers, the resolution, the times and the
+numerical settings. `Scene` validates all of it at once: each problem becomes one line
+naming the field and the fix, joined by "; " into one ValueError (`loading` turns it into
+a `SceneError`). Quantities with units and library materials are resolved before
+validation (`quantities`).
 """
 
 from __future__ import annotations
 
-import copy
 import math
-import warnings
-from importlib import resources
-from pathlib import Path
 from typing import Literal
 
 import yaml
 from pydantic import (
     Field,
-    ValidationError,
     field_validator,
     model_serializer,
     model_validator,
 )
 
-from . import scene_quantities
-from .checks import InputError
-from .scene_materials import Material, StrictModel, Units, drop_unset
-
-SCENE_DIR = resources.files("sphshock") / "scenes"
+from . import quantities
+from .materials import Material, StrictModel, Units, drop_unset
 
 # The on/off/auto words. PyYAML reads a bare `on`/`off` as a boolean (YAML 1.1),
 # so booleans are accepted and turned back into words.
@@ -41,10 +31,6 @@ MASS_FLUX_FORMS = ("paper", "volume", "delta")
 
 # Relative tolerance when a layer edge is compared with the particle lattice.
 LATTICE_TOL = 1e-6
-
-
-class SceneError(InputError):
-    """A scene (or an override of it) that cannot be run, with the reasons."""
 
 
 class Layer(StrictModel):
@@ -205,10 +191,10 @@ class Scene(StrictModel):
     @model_validator(mode="before")
     @classmethod
     def _resolve_quantities(cls, data):
-        """Library materials filled in, quantities with units converted (scene_quantities);
+        """Library materials filled in, quantities with units converted (`quantities`);
         a scene with a material of energy-dependent EoS takes the riemann scheme by default
         (the paper's scheme has no energy equation)."""
-        data = scene_quantities.resolve(data)
+        data = quantities.resolve(data)
         if isinstance(data, dict) and isinstance(data.get("materials"), dict):
             real = any(
                 isinstance(m, dict) and m.get("eos", "barotropic") != "barotropic"
@@ -349,7 +335,7 @@ class Scene(StrictModel):
             return layer.p
         mat = self.materials[layer.material]
         if mat.eos == "barotropic":
-            from . import eos
+            from .. import eos
 
             return float(eos.pressure(self.layer_density(k), mat.rho0, mat.Ca))
         return mat.reference_pressure()
@@ -413,164 +399,3 @@ class Scene(StrictModel):
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
-
-
-# --- loading -------------------------------------------------------------------------
-
-
-def builtin_names() -> list[str]:
-    return sorted(p.name[:-5] for p in SCENE_DIR.iterdir() if p.name.endswith(".yaml"))
-
-
-def builtin_scenes() -> dict[str, str]:
-    """Built-in scene names and their one-line descriptions."""
-    return {
-        name: _read_yaml(SCENE_DIR / f"{name}.yaml", name).get("description", "")
-        for name in builtin_names()
-    }
-
-
-def load_scene(name_or_path: str | Path, overrides: list[str] | dict | None = None) -> Scene:
-    """Load a built-in scene by name or a YAML file by path, apply overrides, validate.
-
-    `overrides` is a list of ``key=value`` strings (dotted keys, list indices as
-    numbers, values in YAML: ``numerics.alpha_rho=0.1``, ``layers.1.x=[0.5,0.8]``)
-    or a dict of dotted keys to values.
-    """
-    return scene_from_dict(read_scene_data(name_or_path), overrides, str(name_or_path))
-
-
-def read_scene_data(name_or_path: str | Path) -> dict:
-    """The mapping of a built-in scene or a YAML file as written, not yet validated (the
-    defaults of its scheme not yet filled in)."""
-    source = str(name_or_path)
-    path = Path(source)
-    if source in builtin_names() and not path.exists():
-        return _read_yaml(SCENE_DIR / f"{source}.yaml", source)
-    if path.exists():
-        return _read_yaml(path, source)
-    raise SceneError(
-        f"scene {source!r}: no such built-in scene or file; built-in scenes: "
-        f"{', '.join(builtin_names())}"
-    )
-
-
-def scene_from_dict(
-    data: dict,
-    overrides: list[str] | dict | None = None,
-    source: str = "scene",
-    off_lattice: str = "warn",
-) -> Scene:
-    """The validated scene of a mapping with overrides applied. A layer edge off the
-    particle lattice is rounded onto it with a warning (`off_lattice` "warn"), or is a
-    SceneError ("error"), or passes silently ("ignore"): chosen here, not by changing the
-    process's warning filters, which threads of one process share."""
-    data = copy.deepcopy(data)
-    for key, value in _parse_overrides(overrides, source):
-        _set_dotted(data, key, value, source)
-    try:
-        scene = Scene.model_validate(data)
-    except ValidationError as err:
-        raise SceneError(_format_validation_error(err, source)) from None
-    if off_lattice != "ignore":
-        _warn_off_lattice(scene, source, error=off_lattice == "error")
-    return scene
-
-
-def _read_yaml(path, source: str) -> dict:
-    try:
-        data = yaml.safe_load(
-            Path(path).read_text() if isinstance(path, (str, Path)) else path.read_text()
-        )
-    except yaml.YAMLError as err:
-        raise SceneError(f"scene {source!r}: not valid YAML: {err}".replace("\n", " ")) from None
-    except UnicodeDecodeError:
-        raise SceneError(
-            f"scene {source!r}: not a text file (not UTF-8); give a YAML scene file"
-        ) from None
-    except IsADirectoryError:
-        raise SceneError(f"scene {source!r}: is a directory; give a YAML scene file") from None
-    except OSError as err:
-        raise SceneError(f"scene {source!r}: cannot be read ({err.strerror})") from None
-    if not isinstance(data, dict):
-        raise SceneError(
-            f"scene {source!r}: the file must hold a mapping (name:, materials:, layers:, ...)"
-        )
-    return data
-
-
-def _parse_overrides(overrides, source):
-    if not overrides:
-        return []
-    if isinstance(overrides, dict):
-        return list(overrides.items())
-    pairs = []
-    for item in overrides:
-        key, sep, text = item.partition("=")
-        if not sep or not key:
-            raise SceneError(
-                f"scene {source!r}: override {item!r} must look like key=value, "
-                "e.g. numerics.alpha_rho=0.1"
-            )
-        try:
-            value = yaml.safe_load(text)
-        except yaml.YAMLError:
-            raise SceneError(
-                f"scene {source!r}: override {item!r}: the value is not valid YAML"
-            ) from None
-        pairs.append((key.strip(), value))
-    return pairs
-
-
-def _set_dotted(data: dict, key: str, value, source: str) -> None:
-    parts = key.split(".")
-    node = data
-    for depth, part in enumerate(parts):
-        last = depth == len(parts) - 1
-        where = ".".join(parts[: depth + 1])
-        if isinstance(node, list):
-            if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
-                raise SceneError(
-                    f"scene {source!r}: override {key}: {where} is not an index of a "
-                    f"list of {len(node)}"
-                )
-            part = int(part)
-        elif not isinstance(node, dict):
-            raise SceneError(
-                f"scene {source!r}: override {key}: {'.'.join(parts[:depth])} "
-                "holds a value, not a mapping"
-            )
-        if last:
-            node[part] = value
-        else:
-            if isinstance(node, dict) and part not in node:
-                node[part] = {}
-            node = node[part]
-
-
-def _format_validation_error(err: ValidationError, source: str) -> str:
-    lines = []
-    for item in err.errors():
-        field = ".".join(str(p) for p in item["loc"])
-        message = item["msg"].removeprefix("Value error, ")
-        if item["type"] == "extra_forbidden":
-            message = "unknown key; check its spelling (see the built-in scenes for the keys)"
-        if field:
-            lines.append(f"{field}: {message}")
-        else:
-            lines.extend(message.split("; "))
-    return f"scene {source!r}: " + "; ".join(lines)
-
-
-def _warn_off_lattice(scene: Scene, source: str, error: bool = False) -> None:
-    n = scene.n_per_length
-    for k, layer in enumerate(scene.layers):
-        for edge in layer.x:
-            if abs(edge * n - round(edge * n)) > LATTICE_TOL * max(1.0, abs(edge * n)):
-                message = (
-                    f"scene {source!r}: layers.{k}.x edge {edge} is not on the particle "
-                    f"lattice 1/{n}; it is rounded to {round(edge * n) / n:g}"
-                )
-                if error:
-                    raise SceneError(message)
-                warnings.warn(message, stacklevel=3)
