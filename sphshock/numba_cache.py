@@ -17,17 +17,21 @@ function (the outermost one of a thread, with the functions it compiles along) h
 exclusive lock on a file in that function's cache directory, after Numba's own compiler
 lock: processes compile one after the other, and a process that waited finds in the cache
 what the other compiled and loads it. Every save holds a lock beside the index too.
-Nothing here imports the rest of the package.
+`digest_cache_dir` names a cache directory after the sources of kernels and of the
+functions of other modules they call, which Numba's cache does not check. Nothing here
+imports the rest of the package.
 """
 
 from __future__ import annotations
 
 import fcntl
+import hashlib
+import os
 import threading
 from contextlib import contextmanager
 from pathlib import Path
 
-from numba.core import caching, dispatcher
+from numba.core import caching, config, dispatcher
 from numba.core.compiler_lock import global_compiler_lock
 
 _COMPILING = threading.local()  # this thread already holds the compile lock
@@ -80,3 +84,16 @@ def install() -> None:
     jit = dispatcher.Dispatcher
     if not hasattr(jit.compile, "unlocked"):
         jit.compile = _locked_compile(jit.compile)
+
+
+def digest_cache_dir(name: str, files, base: Path) -> str:
+    """A cache directory for kernels that call cached functions of other modules, named
+    after a digest of the sources of all of them (`files`), under NUMBA_CACHE_DIR if set,
+    else under `base`. Numba's cache checks only the source of the module that defines a
+    cached function, not those of its callees: in this directory an edit of any of
+    `files` gives the kernels a fresh cache. Set numba's CACHE_DIR to it before the
+    kernels are defined (it is read then), and back afterwards."""
+    digest = hashlib.sha256()
+    for path in map(Path, files):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return os.path.join(config.CACHE_DIR or str(base), f"sphshock-{name}-{digest.hexdigest()[:16]}")

@@ -19,7 +19,6 @@ PACKAGE = Path(sources.__file__).resolve().parent
 LAYERS = {
     "sphshock": 0,
     "sphshock.scene": 0,
-    "sphshock.eos": 0,
     "sphshock.io": 0,
     "sphshock._version": 0,
     "sphshock.sources": 0,

@@ -1,5 +1,6 @@
 """The Numba code of the exact solutions, in one module (Numba's cache does not follow
-changes in functions of other modules).
+changes in functions of other modules; the one callee elsewhere, the barotropic law of
+`thermo.eos`, is in the digest that names the cache directory).
 
 Status codes, the two-material star state (Newton on g(p) = f_L + f_R + u_R - u_L), the
 Lagrangian Godunov scheme and the plateau detection of its profiles.
@@ -8,13 +9,23 @@ Lagrangian Godunov scheme and the plateau detection of its profiles.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
+from numba.core import config as numba_config
 
 from sphshock import numba_cache
+from sphshock.thermo import eos
+from sphshock.thermo.eos import barotropic_pressure, barotropic_pressure_ca
 
 numba_cache.install()  # cache saves safe across processes
+# The kernels call the barotropic law of thermo/eos.py, whose source Numba's cache does not
+# check: they are cached under a digest of both modules (CACHE_DIR restored at the end).
+_user_cache_dir = numba_config.CACHE_DIR
+numba_config.CACHE_DIR = numba_cache.digest_cache_dir(
+    "exact", (__file__, eos.__file__), Path(__file__).parent / "__pycache__"
+)
 
 EPS = 2.220446049250313e-16
 
@@ -121,13 +132,13 @@ def star_state(rho0L, CaL, rhoL, uL, rho0R, CaR, rhoR, uR, floor):
         CaL,
         1.0 / math.sqrt(CaL),
         rhoL,
-        (rhoL - rho0L) / CaL,
+        barotropic_pressure_ca(rhoL, rho0L, CaL),
         uL,
         rho0R,
         CaR,
         1.0 / math.sqrt(CaR),
         rhoR,
-        (rhoR - rho0R) / CaR,
+        barotropic_pressure_ca(rhoR, rho0R, CaR),
         uR,
         floor,
     )
@@ -200,7 +211,7 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, can_open, out_times, cf
                 rr = 1.0 / tau[i]
                 out_rho[k_out, i] = rr
                 out_u[k_out, i] = u[i]
-                out_p[k_out, i] = (rr - rho0[i]) * inv_ca[i]
+                out_p[k_out, i] = barotropic_pressure(rr, rho0[i], inv_ca[i])
                 out_xl[k_out, i] = xb[i]
                 out_xr[k_out, i] = xa[i + 1]
             for k in range(n + 1):
@@ -212,7 +223,7 @@ def godunov_run(mass, rho0, Ca, rho, u, xa, xb, is_open, can_open, out_times, cf
         for k in range(n + 1):
             if k < n:
                 r[k] = 1.0 / tau[k]
-                pc[k] = (r[k] - rho0[k]) * inv_ca[k]
+                pc[k] = barotropic_pressure(r[k], rho0[k], inv_ca[k])
             i = k - 1
             if 0 < k < n and can_open[k] and not is_open[k]:
                 # an unbonded contact cannot pull: it opens where it would carry tension
@@ -352,3 +363,6 @@ def plateau_runs(rho, u, p, tol_rho, tol_u, tol_p, min_cells):
         else:
             j0 += 1
     return starts[:m], ends[:m]
+
+
+numba_config.CACHE_DIR = _user_cache_dir

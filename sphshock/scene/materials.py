@@ -155,13 +155,11 @@ class Material(StrictModel):
 
     def energy(self, rho: float, p: float) -> float:
         """The specific internal energy at (rho, p): the inverse of the EoS (barotropic:
-        the elastic energy of the paper's model, sphshock.eos)."""
+        the elastic energy of the paper's model, `thermo.eos.specific_energy`)."""
         from ..thermo import eos as thermo_eos
 
         if self.eos == "barotropic":
-            from .. import eos
-
-            return float(eos.specific_energy(rho, self.rho0, self.Ca))
+            return float(thermo_eos.specific_energy(rho, self.rho0, self.Ca))
         if self.eos == "mie_gruneisen":
             return float(
                 thermo_eos.mie_gruneisen_energy(rho, p, self.rho0, self.C0, self.s, self.Gamma0)

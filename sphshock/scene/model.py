@@ -335,7 +335,7 @@ class Scene(StrictModel):
             return layer.p
         mat = self.materials[layer.material]
         if mat.eos == "barotropic":
-            from .. import eos
+            from ..thermo import eos
 
             return float(eos.pressure(self.layer_density(k), mat.rho0, mat.Ca))
         return mat.reference_pressure()

@@ -10,8 +10,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from sphshock import eos
 from sphshock.scene import Scene
+from sphshock.thermo import eos
 
 from . import kernels
 

@@ -17,8 +17,8 @@ from functools import cached_property
 
 import numpy as np
 
-from sphshock import eos
 from sphshock.scene import Scene
+from sphshock.thermo import eos
 
 from . import kernels, thermal
 from .contacts import advance_bodies, build_bodies

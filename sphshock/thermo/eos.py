@@ -1,6 +1,21 @@
-"""Equations of state p(rho, e) and sound speeds c(rho, e), SI units, Numba-compiled.
+"""Equations of state: the paper's barotropic law, and p(rho, e), c(rho, e) of real materials.
 
-Every function is pure arithmetic, so the same function takes floats or NumPy arrays
+The barotropic law of the paper (eqs. 3/5, 8), non-dimensional, one common pressure scale:
+each material k has a reference density rho0_k and a Cauchy number Ca_k, and
+
+    p = (rho - rho0_k) / Ca_k,        c_k = Ca_k**-0.5,
+
+so every material starts at rho = rho0_k, p = 0. The specific (per unit mass) elastic
+energy with de/drho = p/rho**2 and e(rho0) = 0 is
+
+    e(rho) = (ln(rho/rho0) + rho0/rho - 1) / Ca.
+
+Its NumPy functions (`pressure`, `density`, `sound_speed`, `specific_energy`) take arrays or
+floats and broadcast; the compiled loops take p from `barotropic_pressure` (times 1/Ca) or
+`barotropic_pressure_ca` (divided by Ca, as `pressure`).
+
+The real materials' equations of state, below, need the energy equation. Their functions
+are pure arithmetic, Numba-compiled, so the same function takes floats or NumPy arrays
 (broadcast, one Numba specialisation each) and can be called from other Numba kernels.
 rho is the density [kg/m^3], e the specific internal energy [J/kg], p [Pa], c [m/s].
 
@@ -39,6 +54,47 @@ from numba import njit
 from sphshock import numba_cache
 
 numba_cache.install()  # cache saves safe across processes
+
+
+# ---------------------------------------------------------------------------------------
+# barotropic: the paper's law (module text), the Python side in NumPy
+
+
+def pressure(rho, rho0, Ca):
+    """Pressure p = (rho - rho0)/Ca (eq. 15 with the material's own rho0)."""
+    return (np.asarray(rho) - rho0) / Ca
+
+
+def density(p, rho0, Ca):
+    """Density at pressure p: the inverse of `pressure`."""
+    return rho0 + Ca * np.asarray(p)
+
+
+def sound_speed(Ca):
+    """Sound speed c = Ca**-1/2 (eq. 8); constant for each material."""
+    return 1.0 / np.sqrt(Ca)
+
+
+def specific_energy(rho, rho0, Ca):
+    """Elastic energy per unit mass, e(rho) = (ln(rho/rho0) + rho0/rho - 1)/Ca."""
+    rho = np.asarray(rho)
+    return (np.log(rho / rho0) + rho0 / rho - 1.0) / Ca
+
+
+# The barotropic pressure in the compiled loops. Multiplying by inv_ca = 1/Ca and dividing
+# by Ca may differ in the last bit, so each loop keeps the form it was written with.
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def barotropic_pressure(rho, rho0, inv_ca):
+    """p = (rho - rho0) inv_ca, with inv_ca = 1/Ca (the SPH kernels, the Godunov cells)."""
+    return (rho - rho0) * inv_ca
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def barotropic_pressure_ca(rho, rho0, Ca):
+    """p = (rho - rho0)/Ca, as `pressure` (the exact star state)."""
+    return (rho - rho0) / Ca
 
 
 # ---------------------------------------------------------------------------------------
@@ -215,7 +271,7 @@ SOUND_FLOOR = 1e-3
 def eos_state(kind, params, rho, e):
     """(p, c) of one particle of EoS `kind` with parameters `params` at (rho, e)."""
     if kind == BAROTROPIC:
-        p = (rho - params[0]) * params[1]
+        p = barotropic_pressure(rho, params[0], params[1])
         c = math.sqrt(1.0 / params[1])
     elif kind == STIFFENED_GAS:
         p = stiffened_pressure(rho, e, params[0], params[1])
