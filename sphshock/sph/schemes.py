@@ -16,8 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphshock import eos
-from sphshock.thermo.eos import eos_states
+from sphshock.thermo import eos
 
 from .kernels import state as ks
 
@@ -264,7 +263,7 @@ def initial_energy(scene, layer: np.ndarray) -> np.ndarray:
 def pressure_and_sound(kind, params, rho, e) -> tuple[np.ndarray, np.ndarray]:
     """p and c of every particle (NumPy arrays), by the kernels' own `eos_state`."""
     p, c = np.empty(rho.size), np.empty(rho.size)
-    eos_states(kind, params, np.asarray(rho, float), np.asarray(e, float), p, c)
+    eos.eos_states(kind, params, np.asarray(rho, float), np.asarray(e, float), p, c)
     return p, c
 
 

@@ -13,8 +13,8 @@ t = 0 lattice): the pairs, their reference kernel gradients g0_ij = dW(X_i - X_j
 momentum equation; Belytschko, Guo, Liu & Xiao 2000, IJNME 48, the Lagrangian kernel that
 removes the tensile instability; Ganzenmueller 2015, CMAME 286, the 1st Piola-Kirchhoff form
 with the corrected reference gradient.) The pressure part is -dE/dx of
-E = sum_i V0_i Psi(F_i), Psi' = P, Psi = rho0 e(rho0/F) of `sphshock.eos`: the package's
-mechanical energy is its Hamiltonian. Pi_ij = -alpha_u Y_i Y_j/(Y_i + Y_j) w_ij is the
+E = sum_i V0_i Psi(F_i), Psi' = P, Psi = rho0 e(rho0/F) of `thermo.eos.specific_energy`: the
+package's mechanical energy is its Hamiltonian. Pi_ij = -alpha_u Y_i Y_j/(Y_i + Y_j) w_ij is the
 `riemann` scheme's pair dissipation (docs/scheme.md), w_ij = u_j - u_i for i < j,
 Y_k = Z_k + rho_k (beta/2) max(0, -w_ij); its power is <= 0. The pair force is antisymmetric
 (momentum to round-off), the masses are fixed and rho = rho0/F (mass exact, no density
@@ -31,6 +31,8 @@ open while its faces would not meet after the drift, a closed one opens when it 
 """
 
 from numba import njit
+
+from sphshock.thermo.eos import barotropic_pressure
 
 # Block Gauss-Seidel sweeps over the contacts (contacts share particles only in layers
 # thinner than two kernel supports; otherwise one sweep is exact).
@@ -74,7 +76,7 @@ def tl_rates(stage, fixed, work, bodies, par, sw):
     n = u.size
     for i in range(n):
         rho[i] = rho0[i] / F[i]
-        p_l[i] = -(rho[i] - rho0[i]) * inv_ca[i] * inv_l[i]
+        p_l[i] = -barotropic_pressure(rho[i], rho0[i], inv_ca[i]) * inv_l[i]  # eq. (15)
         du[i] = 0.0
     for i in range(n):
         acc = 0.0
