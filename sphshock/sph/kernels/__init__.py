@@ -14,12 +14,10 @@ Numba's cache checks only the source of the module that defines a cached functio
 the modules its callees live in: an edit of `riemann.py` would leave the cached `advance`
 of `step.py` stale. So these modules are compiled into a cache directory named after a
 digest of all of them (under NUMBA_CACHE_DIR if set, else this package's __pycache__):
-an edit of any one gives every kernel a fresh cache. The equations of state the `energy`
-kernels call (`sphshock/thermo/eos.py`) are in the digest too.
+an edit of any one gives every kernel a fresh cache. The equations of state the kernels
+call (`sphshock/thermo/eos.py`) are in the digest too.
 """
 
-import hashlib
-import os
 from pathlib import Path
 
 from numba.core import config as _numba_config
@@ -29,22 +27,16 @@ from sphshock import numba_cache
 numba_cache.install()  # cache saves safe across processes, before any kernel is compiled
 
 
-def sources_digest() -> str:
-    """A digest of the sources of every module of this package."""
-    digest = hashlib.sha256()
+def sources() -> list[Path]:
+    """The sources of every module of this package, and the EoS its kernels call."""
     here = Path(__file__).parent
-    for path in [*sorted(here.glob("*.py")), here.parents[1] / "thermo" / "eos.py"]:
-        digest.update(path.name.encode() + b"\0" + path.read_bytes())
-    return digest.hexdigest()[:16]
-
-
-def _cache_dir() -> str:
-    base = _numba_config.CACHE_DIR or str(Path(__file__).parent / "__pycache__")
-    return os.path.join(base, f"sphshock-kernels-{sources_digest()}")
+    return [*sorted(here.glob("*.py")), here.parents[1] / "thermo" / "eos.py"]
 
 
 _user_cache_dir = _numba_config.CACHE_DIR
-_numba_config.CACHE_DIR = _cache_dir()  # read when each cached function is defined
+_numba_config.CACHE_DIR = numba_cache.digest_cache_dir(  # read when each function is defined
+    "kernels", sources(), Path(__file__).parent / "__pycache__"
+)
 try:
     from . import state  # noqa: E402
     from .pairs import build_pairs, exp_neg, gaussian  # noqa: E402
