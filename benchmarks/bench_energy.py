@@ -1,5 +1,5 @@
 """Cost of the energy equation (issue 20): one compiled run of the barotropic riemann scheme
-against the same impact with an energy-dependent EoS (kernels.energy).
+against the same impact with an energy-dependent EoS (schemes.EnergyScheme).
 
 The scene is `homogeneous` (a projectile at u = 1 on a target of the same material, n_l 400,
 t = 0.35, adaptive step cfl 0.1): barotropic (rho0 = 1, Ca = 1, c = 1), then a stiffened gas

@@ -60,7 +60,7 @@ TENSIONS = ("none", "total_lagrangian")
 # (tied, carries tension: the Godunov reference's closed faces) or `push` (unbonded: pushes
 # only, opens when it would pull, closes when the faces meet). A gap at t = 0 is `push`.
 CONTACTS = ("bond", "push")
-# Settings of the energy equation's scheme (kernels.energy), unset without it.
+# Settings of the energy equation's scheme (sph.schemes.EnergyScheme), unset without it.
 ENERGY_NUMERICS = ("receding_dissipation", "spacing_relaxation")
 
 

@@ -127,7 +127,7 @@ def _energy_reason(scene: Scene) -> str:
     real = [f"{n} ({m.eos})" for n, m in scene.materials.items() if m.has_energy]
     if not real:
         return ""
-    return f"p(rho, e) of {', '.join(real)}: the internal-energy equation (kernels.energy)"
+    return f"p(rho, e) of {', '.join(real)}: the internal-energy equation (schemes.EnergyScheme)"
 
 
 def scheme_advice(scene: Scene) -> str:

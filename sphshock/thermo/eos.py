@@ -250,8 +250,8 @@ def tillotson_energy(rho, p, rho0, A, B, E0, a, b, alpha, beta, E_iv, E_cv):
 
 
 # ---------------------------------------------------------------------------------------
-# The equations of state as the compiled loops take them (the SPH energy kernel,
-# `sph.kernels.energy`, and the real Godunov reference, `exact.godunov_real`): a kind and a
+# The equations of state as the compiled loops take them (the SPH kernels' particle states,
+# `sph.kernels.step`, and the real Godunov reference, `exact.godunov_real`): a kind and a
 # row of N_PARAMS numbers per particle or cell (`scene.materials.Material.eos_row`).
 
 BAROTROPIC = 0
