@@ -73,7 +73,7 @@ def state_is_valid(x, rho, u, h):
     return ok
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def first_failure(x, stage, energy):
     """(status, particle) of the first criterion the predicted state breaks, (STATUS_OK, -1)
     when none; with the energy equation a non-finite e is one too."""
@@ -123,7 +123,7 @@ def step_length(u, h, sound, du, pair_start, pair_j, contact_left, contact_right
     return cfl * smallest
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def cut_to_output(dt, t, t_out):
     """The step cut so that t_out is hit exactly: a step that would leave less than itself
     is halved first."""
@@ -283,7 +283,7 @@ def advance(lf, stage, fixed, work, pairs, bodies, par, sw, seg):
     return done, status, bad, t, dt_prev
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def neighbours(pairs, bodies, total_lagrangian):
     """The pairs the step length looks at: the pair list, or the bodies' fixed pairs."""
     if len(total_lagrangian):
