@@ -40,59 +40,19 @@ from sphshock.io import read_netcdf
 
 from .grid import AXES, FLOAT_AXES, STRING_AXES
 from .summary_file import read_summary, write_summary  # noqa: F401 (the summary's files)
+from .summary_schema import (  # noqa: F401 (the schema's names, also reached from here)
+    CASE_VARIABLES,
+    COORDINATES,
+    DESCRIPTOR_NAMES,
+    DESCRIPTOR_PREFIXES,
+    MIB,
+    STRING_VARIABLES,
+    clean_strings,
+    dense_note,
+    is_descriptor,
+    with_density_ratio,
+)
 
-# UDUNITS has no binary prefixes: a mebibyte (MiB) is 2^20 bytes
-MIB = "1048576 byte"
-# Per-case variables: name -> (long_name, units).
-CASE_VARIABLES = {
-    "completed": ("stability outcome: 1 if the run reached t_end, 0 if it stopped unstable", "1"),
-    "t_reached": ("last output time the run wrote", "1"),
-    "failure_time": ("time at which the run became unstable (NaN if it completed)", "1"),
-    "failure_criterion": ("stability criterion that failed (empty if completed)", ""),
-    "outcome": (
-        "completed, unstable (stopped by the stability guard) or under-resolved (stopped "
-        "after a layer became thinner than 2 h of its neighbours: sphshock.sph.resolution)",
-        "",
-    ),
-    "under_resolved_time": (
-        "first time a layer was thinner than 2 h of its neighbours (NaN: never)",
-        "1",
-    ),
-    "wall_seconds": ("solver wall time of the time loop (no start-up, no compilation)", "s"),
-    "cpu_seconds": ("solver CPU time of the time loop", "s"),
-    "compile_seconds": ("time spent compiling or loading the Numba kernels", "s"),
-    "peak_rss_mb": ("peak resident memory of the run's process, from the run (MiB)", MIB),
-    "particle_steps_per_second": ("particles times steps per second of solver wall time", "s-1"),
-    "n_particles": ("number of particles", "1"),
-    "n_steps": ("number of time steps taken", "1"),
-    "dt": ("time step", "1"),
-    "max_momentum_change": (
-        "largest relative momentum change |J(t) - J(0)|/|J(0)| of the run",
-        "1",
-    ),
-    "max_energy_rise": (
-        "largest relative rise max(E(t) - E(0))/|E(0)| of the mechanical energy "
-        "(0 when it never rose: dissipation only takes energy away)",
-        "1",
-    ),
-    "energy_change": (
-        "relative change (E - E(0))/|E(0)| of the mechanical energy at the last "
-        "sample (negative: dissipated)",
-        "1",
-    ),
-    "job_wall_seconds": (
-        "wall time of the whole job, start-up included (Snakemake benchmark)",
-        "s",
-    ),
-    "job_cpu_seconds": ("CPU time of the whole job (Snakemake benchmark)", "s"),
-    "job_max_rss_mb": (
-        "peak resident memory of the job, sampled every 0.5 s (Snakemake "
-        "benchmark; under-reports short jobs; MiB)",
-        MIB,
-    ),
-    "errors_status": ("'ok', or why the error table of the run could not be computed", ""),
-}
-STRING_VARIABLES = ("failure_criterion", "outcome", "errors_status")
 RUN_ATTRIBUTES = (
     "wall_seconds",
     "cpu_seconds",
@@ -110,31 +70,6 @@ BENCHMARK_COLUMNS = {
     "cpu_time": "job_cpu_seconds",
     "max_rss": "job_max_rss_mb",
 }
-
-COORDINATES = {
-    "layout": ("layer layout (see the workflow config's layouts)", ""),
-    "n_per_length": ("particles per unit length, eq. (18)", "1"),
-    "Ca_ratio": ("Cauchy number of the inner material beta over the outer alpha", "1"),
-    "impedance_ratio": (
-        "acoustic impedance rho0 c = rho0/sqrt(Ca) of the inner material beta "
-        "over the outer alpha's",
-        "1",
-    ),
-    "scheme": ("numerics.scheme: paper (eqs. 13, 14, 22, 23) or riemann (docs/scheme.md)", ""),
-    "mass_flux_form": (
-        "interface treatment effects.mass_flux_form: paper (eq. 23), volume "
-        "(23 with rho relaxed to the particle spacing), delta (delta-SPH)",
-        "",
-    ),
-    "alpha_rho": ("strength alpha_rho of the dissipative mass flux, eq. (23)", "1"),
-    "density_ratio": (
-        "reference density rho0 of beta over alpha's: impedance_ratio sqrt(Ca_ratio)",
-        "1",
-    ),
-    "time": ("output time", "1"),
-    "plateau": ("plateau of the exact solution (see sphshock.analysis.plateau_errors)", ""),
-}
-
 
 # --- one case ---------------------------------------------------------------------------
 
@@ -366,16 +301,6 @@ def build_summary(
     return ds, tidy
 
 
-# Error-table columns that describe the exact solution, not the run: stored without
-# alpha_rho (so are the table's string columns).
-DESCRIPTOR_PREFIXES = ("exact_", "scale_")
-DESCRIPTOR_NAMES = ("layer", "x_left", "x_right", "headline")
-
-
-def is_descriptor(name: str) -> bool:
-    return name.startswith(DESCRIPTOR_PREFIXES) or name in DESCRIPTOR_NAMES
-
-
 def _to_dataset(frame: pd.DataFrame, index: list[str], strings) -> xr.Dataset:
     """A frame indexed by `index` as a dense Dataset (NaN where a combination is absent)."""
     frame = frame.copy()
@@ -383,26 +308,7 @@ def _to_dataset(frame: pd.DataFrame, index: list[str], strings) -> xr.Dataset:
         if name in frame.columns:
             frame[name] = frame[name].astype(object)
     ds = frame.set_index(index).sort_index().to_xarray()
-    return _clean_strings(ds, strings)
-
-
-def _clean_strings(ds: xr.Dataset, strings=None) -> xr.Dataset:
-    """String variables as object arrays of str ('' where absent); string coords as str."""
-    names = (
-        strings
-        if strings is not None
-        else [n for n, v in ds.data_vars.items() if v.dtype.kind in "OUS"]
-    )
-    for name in names:
-        if name in ds:
-            values = np.array(
-                [v if isinstance(v, str) else "" for v in ds[name].values.ravel()], dtype=object
-            ).reshape(ds[name].shape)
-            ds[name] = (ds[name].dims, values, ds[name].attrs)
-    for name in ds.coords:
-        if ds[name].dtype.kind in "OUS":
-            ds[name] = ds[name].astype(str).astype(object)
-    return ds
+    return clean_strings(ds, strings)
 
 
 def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=None) -> xr.Dataset:
@@ -446,22 +352,6 @@ def finish(ds: xr.Dataset, table_attrs: dict, margin_h: float, reference_cells=N
     return ds
 
 
-def with_density_ratio(ds: xr.Dataset) -> xr.Dataset:
-    """`ds` with the coordinate density_ratio = impedance_ratio sqrt(Ca_ratio) (re)made over
-    whatever dimensions those two have."""
-    ds = ds.drop_vars("density_ratio", errors="ignore")
-    return ds.assign_coords(density_ratio=ds["impedance_ratio"] * np.sqrt(ds["Ca_ratio"]))
-
-
-def dense_note(axes) -> str:
-    """The `dimensions_note` of a dense summary over the grid `axes`."""
-    return (
-        f"{', '.join(axes)} are the grid axes; combinations that were not run are NaN (empty "
-        "strings). time and plateau key the error table of sphshock.analysis.plateau_errors "
-        "(plateau is the table's row key within a time; see kind and label)"
-    )
-
-
 def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
     """Summaries of disjoint sets of cases (e.g. one per layout) as one summary."""
     keep = {k: parts[0].attrs[k] for k in ("margin_h", "reference_cells") if k in parts[0].attrs}
@@ -487,7 +377,7 @@ def merge_summaries(parts: list[xr.Dataset]) -> xr.Dataset:
                 )
                 parts[k][name] = var.broadcast_like(template)
     ds = xr.merge(parts, join="outer", compat="no_conflicts", combine_attrs="drop")
-    ds = _clean_strings(ds)
+    ds = clean_strings(ds)
     return finish(ds, attrs, keep.get("margin_h", np.nan), keep.get("reference_cells") or None)
 
 

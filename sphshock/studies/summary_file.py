@@ -15,37 +15,36 @@ select from. A sweep's grid is far from a full product (the default sweep: 140 c
 
 `read_summary` reads either layout (files written before this one were dense) and returns
 the dense summary; `write_summary` writes a dense summary in the case layout, atomically.
+The names and encodings are those of `sphshock.studies.summary_schema`.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import netCDF4
 import numpy as np
 import xarray as xr
 
 from sphshock.io import read_netcdf, write_netcdf
 
 from .grid import AXES
-
-CASE_DIM = "case"
-# the axes an exact solution does not depend on: the descriptors of the error table (its
-# exact states, bounds and labels) are stored without them in the dense summary
-RUN_AXES = ("scheme", "mass_flux_form", "alpha_rho")
-# variables holding counts or 0/1 flags: integers on disk (NaN is the fill value)
-COUNT_VARIABLES = ("completed", "n_particles", "n_steps", "table_n_particles", "layer")
-INT_FILL = netCDF4.default_fillvals["i4"]
-
-
-def is_case_layout(ds: xr.Dataset) -> bool:
-    return CASE_DIM in ds.dims and "case_index" in ds.attrs
+from .summary_schema import (  # noqa: F401 (the file's names, also reached from here)
+    CASE_DIM,
+    COUNT_VARIABLES,
+    INT_FILL,
+    RUN_AXES,
+    STRING_VARIABLES,
+    clean_strings,
+    dense_note,
+    encoding,
+    is_case_layout,
+    is_descriptor,
+    with_density_ratio,
+)
 
 
 def case_layout(dense: xr.Dataset) -> xr.Dataset:
     """The dense summary with its grid axes stacked into `case`, only the cases run kept."""
-    from .summary import with_density_ratio
-
     axes = [a for a in AXES if a in dense.dims]
     ds = dense.drop_vars("density_ratio", errors="ignore")
     ds = ds.stack({CASE_DIM: axes}, create_index=True)
@@ -69,8 +68,6 @@ def case_layout(dense: xr.Dataset) -> xr.Dataset:
 def dense_layout(ds: xr.Dataset) -> xr.Dataset:
     """A summary in the case layout as the dense one `build_summary` makes (NaN, or '',
     where a combination was not run; the exact solution's descriptors without RUN_AXES)."""
-    from .summary import _clean_strings, dense_note, with_density_ratio
-
     if not is_case_layout(ds):
         return ds
     axes = ds.attrs["case_index"].split()
@@ -83,7 +80,7 @@ def dense_layout(ds: xr.Dataset) -> xr.Dataset:
     for name in COUNT_VARIABLES:
         if name in dense:
             dense[name] = dense[name].astype(float)
-    dense = with_density_ratio(_clean_strings(dense))  # '' where absent; str coordinates
+    dense = with_density_ratio(clean_strings(dense))  # '' where absent; str coordinates
     dense = dense.transpose(*[d for d in (*AXES, "time", "plateau") if d in dense.dims], ...)
     for name, var in dense.variables.items():
         var.attrs = attrs.get(name, dict(var.attrs))
@@ -94,8 +91,6 @@ def dense_layout(ds: xr.Dataset) -> xr.Dataset:
 
 
 def _is_descriptor(name: str, var: xr.DataArray) -> bool:
-    from .summary import STRING_VARIABLES, is_descriptor
-
     table_text = var.dtype.kind in "OUS" and name not in STRING_VARIABLES
     return "plateau" in var.dims and (is_descriptor(name) or table_text)
 
@@ -121,22 +116,6 @@ def _first_present(var: xr.DataArray, over: list[str]) -> xr.DataArray:
     return xr.DataArray(values, dims=keep, coords={d: var[d] for d in keep}, attrs=var.attrs)
 
 
-def _encoding(ds: xr.Dataset) -> dict:
-    """Compressed numbers and text; counts as 32-bit integers with a fill value."""
-    encoding = {}
-    for name, var in ds.variables.items():
-        enc = {"_FillValue": None} if name in ds.coords else {}
-        if var.dtype.kind in "OUS":
-            enc.update(dtype="S1", zlib=True, complevel=4)
-        elif name in COUNT_VARIABLES and var.dtype.kind == "f":
-            # some missing: integers with a fill value on disk, read back as floats with NaN
-            enc.update(dtype="int32", _FillValue=INT_FILL, zlib=True, complevel=4)
-        elif var.dtype.kind in "fi":
-            enc.update(zlib=True, complevel=4, _FillValue=None)
-        encoding[name] = enc
-    return encoding
-
-
 def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
     """Write a summary as netCDF4, atomically: a dense one over the grid axes in the case
     layout (see the module's doc), any other (e.g. the accuracy study's) as it is."""
@@ -148,7 +127,7 @@ def write_summary(ds: xr.Dataset, path: str | Path) -> Path:
         for name in COUNT_VARIABLES:  # none missing: integers in memory too
             if name in ds and not np.isnan(ds[name].values).any():
                 ds[name] = ds[name].astype(np.int32)
-        return write_netcdf(ds, path, encoding=_encoding(ds))
+        return write_netcdf(ds, path, encoding=encoding(ds))
     return write_netcdf(ds, path)
 
 
