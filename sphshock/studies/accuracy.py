@@ -37,11 +37,13 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 from sphshock.scene import SceneError
 
+from .base import CasePaths, axes_pattern
 from .grid import AXES, Case, Study, StudyError, digest, override_arguments, write_table
-from .summary import CASE_VARIABLES
+from .summary_schema import CASE_VARIABLES
 
 # the axes along a curve; every other axis of a case has one value per scene (a layout and
 # a scheme: "sandwich" for the paper's, "sandwich, riemann" for the riemann scheme's)
@@ -95,34 +97,26 @@ def fixed_axes() -> list[str]:
 # --- the study --------------------------------------------------------------------------
 
 
+EFFECT_AXES = ("variant", "n_per_length", "off")
+
+
 @dataclass(frozen=True)
-class EffectCase:
+class EffectCase(CasePaths):
     """One run of the effect study: a variant of the effect layout, a resolution, and the
     effect switched off (`BASELINE`: none)."""
+
+    axes: ClassVar[tuple[str, ...]] = EFFECT_AXES
+    run_dir: ClassVar[str] = EFFECTS_DIR
+    log_dir: ClassVar[str] = EFFECTS_LOG_DIR
+    benchmark_dir: ClassVar[str] = EFFECTS_BENCHMARK_DIR
 
     variant: str
     n_per_length: int
     off: str
 
-    @property
-    def stem(self) -> str:
-        return f"variant~{self.variant}/n_per_length~{self.n_per_length}/off~{self.off}"
-
-    @property
-    def run_path(self) -> str:
-        return f"{EFFECTS_DIR}/{self.stem}.nc"
-
-    @property
-    def log_path(self) -> str:
-        return f"{EFFECTS_LOG_DIR}/{self.stem}.log"
-
-    @property
-    def benchmark_path(self) -> str:
-        return f"{EFFECTS_BENCHMARK_DIR}/{self.stem}.tsv"
-
 
 def effect_path_pattern(directory: str = EFFECTS_DIR, suffix: str = ".nc") -> str:
-    return f"{directory}/variant~{{variant}}/n_per_length~{{n_per_length}}/off~{{off}}{suffix}"
+    return axes_pattern(EFFECT_AXES, directory, suffix)
 
 
 class AccuracyStudy(Study):
@@ -131,8 +125,15 @@ class AccuracyStudy(Study):
     Differences from `Study`: a layout need not have a layer of the inner material beta
     (``homogeneous`` is a single-material target), and each layout must have one value
     of every axis but n_per_length and alpha_rho (one material pair: Ca ratio, impedance
-    ratio), so that a layout is one scene of the work-precision figure.
+    ratio), so that a layout is one scene of the work-precision figure. Its effect runs
+    (`effect_cases`) have a table of their own (`write_effect_table`).
     """
+
+    name = "accuracy"
+    section = "accuracy"
+    summary_dir = None  # summarised by `sphshock accuracy summarize`, not `summarize`
+    summary_verb = ("accuracy", "summarize")
+    figure_verb = ("accuracy", "figures")
 
     def __init__(self, config: dict, workdir: str | Path = "."):
         if not config.get("accuracy"):
@@ -250,6 +251,11 @@ class AccuracyStudy(Study):
             "effect runs",
             columns=["variant", "n_per_length", "off", "run", "benchmark", "log", "overrides"],
         )
+
+    def summary_options(self) -> list[str]:
+        """The options of ``sphshock accuracy summarize`` from the block (and the margin of
+        ``summary:``)."""
+        return self.summary_arguments(self.config["summary"]["margin_h"])
 
     def summary_arguments(self, margin_h: float) -> list[str]:
         """The options of ``sphshock accuracy summarize`` from the block."""

@@ -41,15 +41,13 @@ workflow calls it.
 
 from __future__ import annotations
 
-import hashlib
 import itertools
-import json
 import math
 import re
-import shlex
 from dataclasses import asdict, dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import ClassVar
 
 from sphshock.scene import (
     MASS_FLUX_FORMS,
@@ -57,10 +55,20 @@ from sphshock.scene import (
     Scene,
     SceneError,
     builtin_names,
-    read_scene_data,
     scene_from_dict,
 )
 
+from .base import (  # noqa: F401 (the helpers of every study, also reached from here)
+    CasePaths,
+    StudyBase,
+    axes_pattern,
+    digest,
+    format_value,
+    override_arguments,
+    read_base_scene,
+    write_table,
+    yaml_value,
+)
 from .config import StudyError, validated
 
 AXES = (
@@ -93,48 +101,6 @@ ASSUMED_PARTICLE_STEPS_PER_SECOND = 2.0e6
 # --- values and paths --------------------------------------------------------------------
 
 
-def format_value(value) -> str:
-    """A grid value as it appears in a path: floats and ints as Python prints them."""
-    if isinstance(value, bool):
-        raise TypeError(f"{value!r}: a grid value cannot be a boolean")
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
-
-
-def yaml_value(value) -> str:
-    """A value written so that YAML (as `sphshock run --set` parses it) reads it back.
-
-    JSON is nearly YAML, except that PyYAML reads ``1e-05`` (no dot) as a string;
-    such floats are written ``1.0e-05``.
-    """
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            raise StudyError(f"{value!r}: not a finite number")
-        text = repr(value)
-        if "e" in text and "." not in text.split("e")[0]:
-            mantissa, exponent = text.split("e")
-            text = f"{mantissa}.0e{exponent}"
-        return text
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(yaml_value(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return (
-            "{"
-            + ", ".join(f"{json.dumps(str(k))}: {yaml_value(v)}" for k, v in value.items())
-            + "}"
-        )
-    raise StudyError(f"{value!r}: cannot be written as a scene override")
-
-
 def _round12(value: float) -> float:
     return float(f"{value:.12g}")
 
@@ -150,8 +116,13 @@ def impedance_ratio(Ca_ratio: float, density_ratio: float) -> float:
 
 
 @dataclass(frozen=True)
-class Case:
+class Case(CasePaths):
     """One simulation: a point of the grid."""
+
+    axes: ClassVar[tuple[str, ...]] = AXES
+    run_dir: ClassVar[str] = RUN_DIR
+    log_dir: ClassVar[str] = LOG_DIR
+    benchmark_dir: ClassVar[str] = BENCHMARK_DIR
 
     layout: str
     n_per_length: int
@@ -162,23 +133,6 @@ class Case:
     scheme: str = DEFAULT_SCHEME  # numerics.scheme
 
     @property
-    def stem(self) -> str:
-        """The path naming the parameters, without directory or suffix."""
-        return "/".join(f"{axis}~{format_value(getattr(self, axis))}" for axis in AXES)
-
-    @property
-    def run_path(self) -> str:
-        return f"{RUN_DIR}/{self.stem}.nc"
-
-    @property
-    def log_path(self) -> str:
-        return f"{LOG_DIR}/{self.stem}.log"
-
-    @property
-    def benchmark_path(self) -> str:
-        return f"{BENCHMARK_DIR}/{self.stem}.tsv"
-
-    @property
     def density_ratio(self) -> float:
         """rho0 of beta over that of alpha: impedance_ratio sqrt(Ca_ratio)."""
         return density_ratio(self.Ca_ratio, self.impedance_ratio)
@@ -187,42 +141,9 @@ class Case:
         return asdict(self)
 
 
-def override_arguments(overrides: dict) -> list[str]:
-    """``--set KEY=VALUE`` arguments of `sphshock run` for scene overrides (not quoted)."""
-    return [
-        arg for key, value in overrides.items() for arg in ("--set", f"{key}={yaml_value(value)}")
-    ]
-
-
-def digest(records) -> str:
-    """A short fingerprint of JSON-able records (a Snakemake param that changes when, and
-    only when, the records do)."""
-    return hashlib.sha256(json.dumps(records, sort_keys=True).encode()).hexdigest()[:16]
-
-
-def write_table(
-    records: list[dict],
-    path: str | Path,
-    log: str | Path | None = None,
-    what: str = "rows",
-    columns: list[str] | None = None,
-) -> Path:
-    """Records as a tab-separated table, written atomically; `log` gets a line saying how
-    many `what` it holds."""
-    import pandas as pd
-
-    from sphshock.io import write_csv
-
-    write_csv(pd.DataFrame(records, columns=columns), path, sep="\t")
-    if log:
-        Path(log).parent.mkdir(parents=True, exist_ok=True)
-        Path(log).write_text(f"{len(records)} {what} -> {path}\n")
-    return Path(path)
-
-
 def path_pattern(directory: str = RUN_DIR, suffix: str = ".nc") -> str:
     """The wildcard pattern of a case's path, e.g. for a Snakemake output."""
-    return f"{directory}/" + "/".join(f"{axis}~{{{axis}}}" for axis in AXES) + suffix
+    return axes_pattern(AXES, directory, suffix)
 
 
 def parse_stem(path: str | Path) -> dict:
@@ -247,12 +168,20 @@ def parse_stem(path: str | Path) -> dict:
 # --- the study ------------------------------------------------------------------------------
 
 
-class Study:
-    """A validated config: its layouts, its cases and how each case is run.
+class Study(StudyBase):
+    """The sweep: a validated config, its layouts, its cases and how each case is run.
 
     `config` is the workflow's config dictionary (after schema validation, which
-    fills the defaults); `workdir` is where relative scene paths are resolved.
+    fills the defaults); `workdir` is where relative scene paths are resolved. The
+    stability map, the treatments and the accuracy study are Studies of their own grids.
     """
+
+    name = "sweep"
+    case_type = Case
+    float_axes = FLOAT_AXES
+    summary_dir = "results"
+    figure_verb = ("figure",)
+    reference_section = "summary"  # the config block whose reference_cells the summary uses
 
     def __init__(self, config: dict, workdir: str | Path = "."):
         self.config = validated(config)
@@ -366,9 +295,12 @@ class Study:
         return case
 
     # --- scenes ------------------------------------------------------------------------
-    def scene_source(self, layout: str) -> str:
+    def scene_source(self, layout: str | None = None) -> str:
         """The base scene of a layout: a built-in name, or a path (as given in the config)."""
         return str(self.layouts[layout]["scene"])
+
+    def case_scene_source(self, case: Case) -> str:
+        return self.scene_source(case.layout)
 
     def scene_file(self, layout: str) -> str | None:
         """The layout's scene file when it is a file, not a built-in (a workflow input)."""
@@ -380,15 +312,10 @@ class Study:
     @cached_property
     def _base_data(self) -> dict:
         """Each layout's base scene as written (what `sphshock run` reads)."""
-        out = {}
-        for name in self.layouts:
-            source = self.scene_source(name)
-            path = self.workdir / source
-            try:
-                out[name] = read_scene_data(path if path.exists() else source)
-            except SceneError as err:
-                raise StudyError(f"layouts.{name}.scene: {err}") from None
-        return out
+        return {
+            name: read_base_scene(self.workdir, self.scene_source(name), f"layouts.{name}.scene")
+            for name in self.layouts
+        }
 
     @cached_property
     def _base_scenes(self) -> dict:
@@ -400,7 +327,7 @@ class Study:
                 raise StudyError(f"layouts.{name}.scene: {err}") from None
         return out
 
-    def scene_digest(self, layout: str) -> str:
+    def scene_digest(self, layout: str | None = None) -> str:
         """A fingerprint of the layout's base scene as validated (a Snakemake param: a
         case reruns when its own scene changes, not when a comment or another scene does)."""
         return digest(self._base_scenes[layout].model_dump(mode="json"))
@@ -460,22 +387,6 @@ class Study:
         # off-lattice edges: reported by check_scenes
         return scene_from_dict(data, overrides, case.layout, off_lattice="ignore").time_step()
 
-    def set_arguments(self, case: Case) -> list[str]:
-        """``--set KEY=VALUE`` arguments of `sphshock run` for a case (not shell-quoted)."""
-        return override_arguments(self.overrides(case))
-
-    def case_arguments(self, case: Case) -> list[str]:
-        """``--case AXIS=VALUE`` arguments of `sphshock run`: the case's grid axes, stored as
-        scalar coordinates of its file (sphshock.sph.output)."""
-        out = []
-        for axis in AXES:
-            out += ["--case", f"{axis}={format_value(getattr(case, axis))}"]
-        return out
-
-    def shell_arguments(self, case: Case) -> str:
-        """The case's `--set` and `--case` arguments of `sphshock run`, shell-quoted."""
-        return shlex.join(self.set_arguments(case) + self.case_arguments(case))
-
     def scene(self, case: Case) -> Scene:
         """The validated scene of a case: the base scene as written with the case's overrides,
         as `sphshock run` builds it (a scheme set by an override brings its own defaults)."""
@@ -525,49 +436,20 @@ class Study:
         outputs = len(set([0.0, *scene.output_times, scene.t_end]))
         return int(1000 + 2 * 8 * 8 * particles * outputs / 1e6)
 
-    # --- the case table ---------------------------------------------------------------------
-    def case_records(self, layout: str | None = None) -> list[dict]:
-        """One record per case (of one layout, if given): axes, paths, overrides."""
-        records = []
-        for case in self.cases:
-            if layout is not None and case.layout != layout:
-                continue
-            records.append(
-                {
-                    **case.params(),
-                    "density_ratio": case.density_ratio,
-                    "grids": ";".join(self.grids_of[case]),
-                    "scene": self.scene_source(case.layout),
-                    "run": case.run_path,
-                    "benchmark": case.benchmark_path,
-                    "log": case.log_path,
-                    "overrides": json.dumps(self.overrides(case)),
-                }
-            )
-        return records
+    # --- the case table and the summary -------------------------------------------------
+    def case_columns(self, case: Case) -> dict:
+        return {
+            **case.params(),
+            "density_ratio": case.density_ratio,
+            "grids": ";".join(self.grids_of[case]),
+        }
 
-    def case_digest(self, layout: str | None = None) -> str:
-        """A short fingerprint of the case records (a Snakemake param: the table is rewritten
-        when, and only when, its cases change)."""
-        return digest(self.case_records(layout))
-
-    def write_case_table(
-        self, path: str | Path, log: str | Path | None = None, layout: str | None = None
-    ) -> Path:
-        """The cases (of one layout, if given) as a tab-separated table, one row per case,
-        written atomically; `log` gets a line saying how many."""
-        return write_table(self.case_records(layout), path, log, "cases")
-
-    # --- selections used by the figures ----------------------------------------------------
-    def select(self, **values) -> list[Case]:
-        """The cases whose axes equal the given values (a list value means any of them)."""
-
-        def matches(case):
-            for axis, want in values.items():
-                options = want if isinstance(want, (list, tuple)) else [want]
-                have = getattr(case, axis)
-                if not any(have == (float(o) if axis in FLOAT_AXES else o) for o in options):
-                    return False
-            return True
-
-        return [case for case in self.cases if matches(case)]
+    def summary_options(self) -> list[str]:
+        """``--margin-h`` of ``summary:``, and ``--reference-cells`` of the study's config
+        block (`reference_section`), else of ``summary:``, else none."""
+        summary = self.config["summary"]
+        cells = (
+            self.config[self.reference_section].get("reference_cells") or summary["reference_cells"]
+        )
+        reference = ["--reference-cells", str(int(cells))] if cells else []
+        return ["--margin-h", str(summary["margin_h"]), *reference]

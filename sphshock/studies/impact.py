@@ -25,11 +25,11 @@ and ``face``, with the exact chain's stresses on a fine velocity grid for the fi
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import xarray as xr
@@ -42,12 +42,12 @@ from sphshock.analysis.impact import (
 )
 from sphshock.analysis.plateau_errors import run_scene
 from sphshock.exact.impedance import impact_chain
-from sphshock.scene import SceneError, read_scene_data, scene_from_dict
+from sphshock.scene import SceneError, scene_from_dict
 from sphshock.scene_quantities import unit_system
 from sphshock.thermo.materials import load_materials
 
+from .base import CasePaths, StudyBase, axes_pattern, digest, format_value, read_base_scene
 from .config import StudyError, validated
-from .grid import digest, format_value, override_arguments, write_table
 
 IMPACT_DIR = "results/impact"
 RUN_DIR = f"{IMPACT_DIR}/runs"
@@ -58,34 +58,34 @@ CURVE_POINTS = 41  # velocities of the exact curves, from 0 to the largest of th
 
 
 @dataclass(frozen=True)
-class ImpactCase:
+class ImpactCase(CasePaths):
+    """One plate impact: a stack, a flyer and its velocity."""
+
+    axes: ClassVar[tuple[str, ...]] = AXES
+    run_dir: ClassVar[str] = RUN_DIR
+    log_dir: ClassVar[str] = LOG_DIR
+    benchmark_dir: ClassVar[str] = BENCHMARK_DIR
+
     stack: str
     flyer: str
     velocity: float
 
-    @property
-    def stem(self) -> str:
-        return "/".join(f"{axis}~{format_value(getattr(self, axis))}" for axis in AXES)
-
-    @property
-    def run_path(self) -> str:
-        return f"{RUN_DIR}/{self.stem}.nc"
-
-    @property
-    def log_path(self) -> str:
-        return f"{LOG_DIR}/{self.stem}.log"
-
-    @property
-    def benchmark_path(self) -> str:
-        return f"{BENCHMARK_DIR}/{self.stem}.tsv"
-
 
 def path_pattern(directory: str = RUN_DIR, suffix: str = ".nc") -> str:
-    return f"{directory}/" + "/".join(f"{axis}~{{{axis}}}" for axis in AXES) + suffix
+    return axes_pattern(AXES, directory, suffix)
 
 
-class ImpactStudy:
-    """The cases of the config's ``impact:`` block (validated, defaults filled in)."""
+class ImpactStudy(StudyBase):
+    """The cases of the config's ``impact:`` block (validated, defaults filled in): one
+    base scene, whatever `layout` the interface's methods are given."""
+
+    name = "impact"
+    section = "impact"
+    case_type = ImpactCase
+    float_axes = ("velocity",)
+    table_what = "impact cases"
+    summary_verb = ("impact", "summarize")
+    figure_verb = ("impact", "figure")
 
     def __init__(self, config: dict, workdir: str | Path = "."):
         self.config = validated(config)
@@ -115,19 +115,17 @@ class ImpactStudy:
         self.check_scenes()
 
     # --- scenes ------------------------------------------------------------------------
-    def scene_source(self) -> str:
+    def scene_source(self, layout: str | None = None) -> str:
         return str(self.block["scene"])
+
+    def case_scene_source(self, case: ImpactCase) -> str:
+        return self.scene_source()
 
     @cached_property
     def _base_data(self) -> dict:
-        source = self.scene_source()
-        path = self.workdir / source
-        try:
-            return read_scene_data(path if path.exists() else source)
-        except SceneError as err:
-            raise StudyError(f"impact.scene: {err}") from None
+        return read_base_scene(self.workdir, self.scene_source(), "impact.scene")
 
-    def scene_digest(self) -> str:
+    def scene_digest(self, layout: str | None = None) -> str:
         return digest(self._base_data)
 
     def output_times(self) -> list[float]:
@@ -179,15 +177,6 @@ class ImpactStudy:
         if problems:
             raise StudyError("; ".join(problems))
 
-    def set_arguments(self, case: ImpactCase) -> list[str]:
-        return override_arguments(self.overrides(case))
-
-    def case_arguments(self, case: ImpactCase) -> list[str]:
-        out = []
-        for axis in AXES:
-            out += ["--case", f"{axis}={format_value(getattr(case, axis))}"]
-        return out
-
     def case_from_wildcards(self, wildcards) -> ImpactCase:
         """The case a path names; a value not written as Python prints it is refused."""
         try:
@@ -207,27 +196,15 @@ class ImpactStudy:
     def runtime_minutes(self, case: ImpactCase) -> int:
         return 10
 
-    # --- the case table ---------------------------------------------------------------
-    def case_records(self) -> list[dict]:
-        return [
-            {
-                "stack": c.stack,
-                "flyer": c.flyer,
-                "velocity": c.velocity,
-                "scene": self.scene_source(),
-                "run": c.run_path,
-                "benchmark": c.benchmark_path,
-                "log": c.log_path,
-                "overrides": json.dumps(self.overrides(c)),
-            }
-            for c in self.cases
-        ]
+    def memory_mb(self, case: ImpactCase) -> int:
+        return 2000
 
-    def case_digest(self) -> str:
-        return digest(self.case_records())
+    # --- the case table and the summary -------------------------------------------------
+    def case_columns(self, case: ImpactCase) -> dict:
+        return {"stack": case.stack, "flyer": case.flyer, "velocity": case.velocity}
 
-    def write_case_table(self, path, log=None) -> Path:
-        return write_table(self.case_records(), path, log, "impact cases")
+    def summary_options(self) -> list[str]:
+        return ["--margin-h", str(self.block["margin_h"])]
 
 
 # --- the study's dataset ------------------------------------------------------------------

@@ -78,9 +78,37 @@ def stability_config(config: dict) -> dict:
     return {**config, "grids": block["grids"]}
 
 
-def stability_study(config: dict, workdir: str | Path = ".") -> Study:
-    """The stability map's cases, as a `Study` (runs at the study's own paths)."""
-    return Study(stability_config(config), workdir)
+class StabilityStudy(Study):
+    """The stability map's cases: a `Study` of the block's grids (runs at the sweep's
+    paths), summarised under `STABILITY_DIR` and drawn by `sphshock stability-map`."""
+
+    name = "stability"
+    section = "stability"
+    summary_dir = STABILITY_DIR
+    reference_section = "stability"
+    figure_verb = ("stability-map",)
+
+    def __init__(self, config: dict, workdir: str | Path = "."):
+        super().__init__(stability_config(config), workdir)
+
+    def figure_options(self) -> list[str]:
+        """``--measure``, ``--threshold`` and ``--n-per-length`` (the block's, else the
+        first case's) of `sphshock stability-map`."""
+        block = self.config["stability"]
+        n = block.get("n_per_length") or self.cases[0].n_per_length
+        return [
+            "--measure",
+            str(block["measure"]),
+            "--threshold",
+            str(block["threshold"]),
+            "--n-per-length",
+            str(n),
+        ]
+
+
+def stability_study(config: dict, workdir: str | Path = ".") -> StabilityStudy:
+    """The stability map's cases (`StabilityStudy`)."""
+    return StabilityStudy(config, workdir)
 
 
 # --- classification -----------------------------------------------------------------------

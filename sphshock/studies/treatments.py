@@ -14,6 +14,8 @@ checks the headline on the paper's benchmark (`headline`).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import xarray as xr
@@ -46,12 +48,38 @@ MEANINGS = {
 COST = "cpu_seconds"
 
 
-def treatments_study(config: dict) -> Study:
-    """The Study of the config's ``treatments:`` grids (layouts shared with the main study)."""
-    block = config.get("treatments") or {}
-    if not block.get("grids"):
-        raise StudyError("treatments: give at least one grid under treatments.grids")
-    return Study({**config, "grids": block["grids"]})
+class TreatmentsStudy(Study):
+    """The Study of the config's ``treatments:`` grids (layouts shared with the main study),
+    summarised under `TREATMENTS_DIR` and compared by `sphshock treatments`."""
+
+    name = "treatments"
+    section = "treatments"
+    summary_dir = TREATMENTS_DIR
+    figure_verb = ("treatments",)
+
+    def __init__(self, config: dict, workdir: str | Path = "."):
+        block = config.get("treatments") or {}
+        if not block.get("grids"):
+            raise StudyError("treatments: give at least one grid under treatments.grids")
+        super().__init__({**config, "grids": block["grids"]}, workdir)
+
+    def figure_options(self) -> list[str]:
+        """The headline's layout and resolution and the figure's layouts, of
+        `sphshock treatments`."""
+        block = self.config["treatments"]
+        return [
+            "--headline-layout",
+            str(block["headline_layout"]),
+            "--headline-n",
+            str(block["headline_n_per_length"]),
+            "--layouts",
+            *self.used_layouts(),
+        ]
+
+
+def treatments_study(config: dict, workdir: str | Path = ".") -> TreatmentsStudy:
+    """The treatments' cases (`TreatmentsStudy`)."""
+    return TreatmentsStudy(config, workdir)
 
 
 # --- per-case measures ----------------------------------------------------------------------
