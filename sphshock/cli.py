@@ -16,6 +16,7 @@ more; `sphshock.sources` reads those imports to give each verb the digest of its
 
 from __future__ import annotations
 
+import argparse
 import json
 import logging
 import signal
@@ -312,14 +313,30 @@ SUMMARY = "a summary (.nc)"
 
 
 def cmd_cases(args) -> int:
+    """The cases of a study of a config (`sphshock.studies.registry`): their paths, their
+    run commands, or with --out the case table the workflow's rules write (with --effects
+    the accuracy study's effect runs)."""
+    if args.out:
+        check_output(args.out, (".tsv",))
+    if args.effects and args.study != "accuracy":
+        raise InputError("cases: --effects is the accuracy study's (give --study accuracy)")
     from .studies.config import load_config
-    from .studies.grid import Study
+    from .studies.registry import study_named
 
-    study = Study(load_config(args.config), workdir=Path.cwd())
+    study = study_named(args.study, load_config(*args.config, settings=args.settings), Path.cwd())
+    if args.out and args.effects:
+        study.write_effect_table(args.out)
+        log.info("%d effect runs -> %s", len(study.effect_cases()), args.out)
+        return 0
+    if args.out:
+        study.write_case_table(args.out, layout=args.layout)
+        count = len(study.case_records(args.layout))
+        log.info("%d %s -> %s", count, study.table_what, args.out)
+        return 0
     for case in study.cases:
         if args.commands:
             print(
-                f"sphshock run {study.scene_source(case.layout)} --out {case.run_path} "
+                f"sphshock run {study.case_scene_source(case)} --out {case.run_path} "
                 f"--accept-unstable {study.shell_arguments(case)}",
                 file=console.out(),
             )
@@ -442,17 +459,25 @@ def cmd_accuracy(args) -> int:
     elif args.step == "keep-fastest":
         check_inputs(*args.runs, what="run files")
         check_output(args.out, (".nc",))
+    elif args.step == "timed-run":
+        load_scene(args.scene, args.overrides)  # a bad scene stops before any run
+        check_output(args.out, (".nc",))
+        if args.repeats < 1:
+            raise InputError(f"accuracy timed-run: --repeats {args.repeats}: give 1 or more")
     else:
         check_inputs(args.summary, what="accuracy_cost.nc")
     from .figures.accuracy import cost_figure, effects_figure, work_precision_figure
     from .io import write_csv, write_text
     from .studies.accuracy_report import text_report
-    from .studies.accuracy_summary import build, keep_fastest
+    from .studies.accuracy_summary import build, keep_fastest, timed_runs
     from .studies.summary import read_case_table
     from .studies.summary_file import write_summary
 
     if args.step == "keep-fastest":
         log.info("sphshock accuracy: kept %s", keep_fastest(args.runs, args.out))
+        return 0
+    if args.step == "timed-run":
+        log.info("sphshock accuracy: kept %s", timed_runs(_runner(args), args.repeats, args.out))
         return 0
     if args.step == "summarize":
         cases = read_case_table(args.cases)
@@ -491,6 +516,20 @@ def cmd_accuracy(args) -> int:
                 raise InputError(f"{args.summary}: the summary has no effect runs")
             log.info("sphshock accuracy: wrote %s", draw(ds, out))
     return 0
+
+
+def _runner(args):
+    """`sphshock run SCENE --set ... --out PATH --accept-unstable` of the arguments, as a
+    function of PATH (for `accuracy timed-run`)."""
+
+    def run_once(path: Path) -> int:
+        return cmd_run(
+            argparse.Namespace(
+                scene=args.scene, overrides=args.overrides, case=[], out=path, accept_unstable=True
+            )
+        )
+
+    return run_once
 
 
 def cmd_stability_map(args) -> int:

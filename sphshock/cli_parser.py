@@ -23,6 +23,10 @@ FIGURES = (
 )
 
 
+# the studies of sphshock.studies.registry (`sphshock cases --study NAME`)
+STUDY_NAMES = ("sweep", "stability", "treatments", "accuracy", "impact")
+
+
 DESCRIPTION = "sphshock: SPH runs, exact solutions and the steps of the workflow's studies."
 
 
@@ -156,8 +160,35 @@ def build_parser() -> argparse.ArgumentParser:
 
     # --- the workflow's steps -------------------------------------------------------------
     p = verb("cases", "print the cases of a workflow config (its paths, or the run commands)")
-    p.add_argument("config", type=Path, help="a workflow config, e.g. config/config.yaml")
+    p.add_argument(
+        "config",
+        type=Path,
+        nargs="+",
+        help="a workflow config, e.g. config/config.yaml (several: merged in order, as "
+        "Snakemake merges config files)",
+    )
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
+    p.add_argument(
+        "--config",
+        dest="settings",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="replace a top-level key of the config, its value as YAML (as Snakemake's "
+        "--config); repeatable",
+    )
+    p.add_argument("--study", choices=STUDY_NAMES, default="sweep", help="which study's cases")
+    p.add_argument("--layout", help="with --out: only the cases of this layout")
+    p.add_argument(
+        "--effects",
+        action="store_true",
+        help="with --study accuracy: its effect runs instead of its cases",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="write the case table (.tsv: axes, scene, paths, overrides) instead of printing",
+    )
     p = verb(
         "warm-kernels",
         "compile the SPH kernels of the usual effect combinations once, before parallel jobs start",
@@ -254,6 +285,14 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
     s = steps.add_parser("table", help="print the text table of accuracy_cost.nc")
     s.add_argument("summary", type=Path)
+    s = steps.add_parser(
+        "timed-run",
+        help="run a scene --repeats times (an unstable run is kept, as with run "
+        "--accept-unstable) and keep the fastest (solver CPU) as --out",
+    )
+    _scene_arguments(s)
+    s.add_argument("--out", type=Path, required=True, help="the kept run (.nc)")
+    s.add_argument("--repeats", type=int, default=1, help="how many times the scene is run")
     s = steps.add_parser(
         "keep-fastest",
         help="of repeated runs keep the fastest (solver CPU)",

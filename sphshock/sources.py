@@ -4,7 +4,8 @@ The workflow's rules carry the digest of their verb as a parameter, so that a re
 made again when, and only when, the code that makes it changes: a kernel edit reruns the
 simulations, a figure edit only the figures. The files are found by reading imports
 (`ast`), not by a list kept by hand: the module-level imports of `sphshock.cli` and those
-inside the verb's handler ``cmd_<verb>``, then everything those import, transitively,
+inside the verb's handler ``cmd_<verb>`` (and the CLI's functions it names), then
+everything those import, transitively,
 with the ``__init__.py`` of every package on the way. The files are those of the
 package this module belongs to, i.e. the installed copy that the jobs run.
 
@@ -85,7 +86,8 @@ def closure(modules, leaves=()) -> set[str]:
 
 
 def handler_nodes(verb: str) -> list:
-    """The module-level statements of the CLI but its handlers, and the handler of `verb`."""
+    """The module-level statements of the CLI but its handlers, and the handler of `verb`
+    with the CLI's functions it names (transitively: `accuracy timed-run` runs `cmd_run`)."""
     tree = ast.parse(module_file(CLI_MODULE).read_text())
     handler = "cmd_" + verb.replace("-", "_")
     top = [
@@ -93,11 +95,15 @@ def handler_nodes(verb: str) -> list:
         for node in tree.body
         if not (isinstance(node, ast.FunctionDef) and node.name.startswith("cmd_"))
     ]
-    mine = [
-        node for node in tree.body if isinstance(node, ast.FunctionDef) and node.name == handler
-    ]
-    if not mine:
+    functions = {node.name: node for node in tree.body if isinstance(node, ast.FunctionDef)}
+    if handler not in functions:
         raise ValueError(f"sphshock has no verb {verb!r} (no {handler} in {CLI_MODULE})")
+    mine, named = [functions[handler]], {handler}
+    for node in mine:  # grows while it is read
+        for name in ast.walk(node):
+            if isinstance(name, ast.Name) and name.id in functions and name.id not in named:
+                named.add(name.id)
+                mine.append(functions[name.id])
     top_imports = [n for n in top if isinstance(n, (ast.Import, ast.ImportFrom))]
     return top_imports + mine
 

@@ -3,6 +3,7 @@ fits, fronts and cheapest settings, the effect runs, the dataset and its text ta
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -367,6 +368,20 @@ def effects_dataset(records: pd.DataFrame) -> xr.Dataset:
     order = [BASELINE, *[s for s in SWITCHES if s in ds["off"].values]]
     order += [s for s in ds["off"].values if s not in order]
     return ds.sel(off=order)
+
+
+def timed_runs(run, repeats: int, out) -> Path:
+    """A run timed `repeats` times, the fastest kept (`keep_fastest`) as `out`: `run(path)`
+    writes one run to ``OUT.runs/K.nc`` (K = 1 .. repeats); that directory is removed after."""
+    out = Path(out)
+    runs = Path(f"{out}.runs")
+    shutil.rmtree(runs, ignore_errors=True)
+    runs.mkdir(parents=True)
+    for k in range(1, repeats + 1):
+        run(runs / f"{k}.nc")
+    kept = keep_fastest(sorted(runs.glob("*.nc")), out)
+    shutil.rmtree(runs)
+    return kept
 
 
 def keep_fastest(runs, out) -> Path:

@@ -52,16 +52,62 @@ def validated(config: dict) -> dict:
     return config
 
 
-def load_config(path: str | Path) -> dict:
-    """A config file, validated (see `validated`)."""
-    path = Path(path)
+def _read(path: Path) -> dict:
     try:
         data = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as err:
         raise StudyError(f"{path}: cannot read the config: {err}".replace("\n", " ")) from None
     if not isinstance(data, dict):
         raise StudyError(f"{path}: a config holds a mapping (t_end:, layouts:, grids:, ...)")
+    return data
+
+
+def merged(config: dict, overwrite: dict) -> dict:
+    """`config` updated by `overwrite` as Snakemake merges config files: mappings merged key
+    by key, any other value (a list, a number) replaced."""
+    out = copy.deepcopy(config)
+    for key, value in overwrite.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        elif isinstance(value, dict):
+            out[key] = merged({}, value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def load_config(path: str | Path, *more: str | Path, settings=()) -> dict:
+    """A config file, or several merged as Snakemake merges ``--configfile`` files (the
+    first is the Snakefile's), then ``KEY=VALUE`` `settings` (a top-level key and its
+    value as YAML: what ``--config`` on Snakemake's command line gave); validated (see
+    `validated`)."""
+    paths = [Path(p) for p in (path, *more)]
+    data = {}
+    for p in paths:
+        data = merged(data, _read(p))
+    for setting in settings:
+        key, sep, text = setting.partition("=")
+        if not sep or not key:
+            raise StudyError(f"--config {setting!r}: give KEY=VALUE (the value as YAML)")
+        try:
+            data[key] = yaml.safe_load(text)
+        except yaml.YAMLError as err:
+            raise StudyError(f"--config {key}: {err}".replace("\n", " ")) from None
     try:
         return validated(data)
     except StudyError as err:
-        raise StudyError(f"{path}: {err}") from None
+        raise StudyError(f"{', '.join(map(str, paths))}: {err}") from None
+
+
+def config_arguments(config: dict, files) -> list[str]:
+    """What `load_config` needs to rebuild the (validated) `config`: the config `files` in
+    the order Snakemake merged them, then ``--config KEY=VALUE`` (the value as YAML) for
+    each top-level key the files do not give as `config` has it."""
+    from .base import yaml_value
+
+    rebuilt = validated(load_config(*files)) if files else {}
+    words = [str(f) for f in files]
+    for key, value in config.items():
+        if rebuilt.get(key) != value:
+            words += ["--config", f"{key}={yaml_value(value)}"]
+    return words

@@ -9,14 +9,10 @@ from sphshock.studies.accuracy import (
     EFFECTS_DIR,
     EFFECTS_LOG_DIR,
     SWITCHES,
-    AccuracyStudy,
     effect_path_pattern,
 )
 
-try:
-    ACCURACY = AccuracyStudy(config) if config.get("accuracy") else None
-except StudyError as err:
-    raise WorkflowError(f"config: {err}")
+ACCURACY = configured_study("accuracy")
 
 ACCURACY_DIR = "results/accuracy"
 ACCURACY_NC = "results/accuracy_cost.nc"
@@ -42,7 +38,15 @@ if ACCURACY is not None:
         params:
             cases=ACCURACY.case_digest(),
         run:
-            ACCURACY.write_case_table(output[0], log=log[0])
+            sphshock(
+                "cases",
+                *CONFIG_ARGUMENTS,
+                "--study",
+                ACCURACY.name,
+                "--out",
+                output[0],
+                log=log[0],
+            )
 
     rule accuracy_effect_table:
         """The effect runs, one row each: variant, resolution, the effect switched off."""
@@ -53,7 +57,16 @@ if ACCURACY is not None:
         params:
             runs=ACCURACY.effects_digest(),
         run:
-            ACCURACY.write_effect_table(output[0], log=log[0])
+            sphshock(
+                "cases",
+                *CONFIG_ARGUMENTS,
+                "--study",
+                ACCURACY.name,
+                "--effects",
+                "--out",
+                output[0],
+                log=log[0],
+            )
 
     rule accuracy_effect_run:
         """One effect run: the effect layout's case with `effects.<off>=off` (none: all on).
@@ -80,7 +93,7 @@ if ACCURACY is not None:
                 ACCURACY.effect_base_case(int(wildcards.n_per_length))
             ),
         params:
-            code=code_digest("run") + code_digest("accuracy"),
+            code=code_digest("accuracy"),
             scene_digest=ACCURACY.scene_digest(ACCURACY.block["effects"]["layout"]),
             scene=lambda wildcards: ACCURACY.effect_scene_source(),
             sets=lambda wildcards: ACCURACY.effect_set_arguments(
@@ -88,7 +101,17 @@ if ACCURACY is not None:
             ),
             repeats=ACCURACY.effect_repeats(),
         run:
-            timed_runs(params.scene, params.sets, output[0], params.repeats, log[0])
+            sphshock(
+                "accuracy",
+                "timed-run",
+                params.scene,
+                "--out",
+                output[0],
+                "--repeats",
+                params.repeats,
+                *params.sets,
+                log=log[0],
+            )
 
     rule accuracy_summary:
         """Runs, benchmarks, error tables -> results/accuracy_cost.nc and the text table."""
@@ -108,11 +131,10 @@ if ACCURACY is not None:
             "logs/accuracy/summary.log",
         params:
             code=code_digest("accuracy"),
-            options=ACCURACY.summary_arguments(config["summary"]["margin_h"]),
+            options=ACCURACY.summary_options(),
         run:
             sphshock(
-                "accuracy",
-                "summarize",
+                *ACCURACY.summary_verb,
                 input.cases,
                 "--effects",
                 input.effects,
@@ -142,8 +164,7 @@ if ACCURACY is not None:
             code=code_digest("accuracy"),
         run:
             sphshock(
-                "accuracy",
-                "figures",
+                *ACCURACY.figure_verb,
                 input.summary,
                 "--work-precision",
                 output.work_precision,

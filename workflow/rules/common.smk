@@ -6,7 +6,7 @@
 
 from snakemake.exceptions import WorkflowError
 
-from sphshock.studies.config import StudyError, validated
+from sphshock.studies.config import StudyError, config_arguments, validated
 
 # the package's schema (sphshock/studies/config.schema.yaml), its defaults filled in; a bad
 # key is one line naming it and the keys allowed there
@@ -22,8 +22,6 @@ envvars:
 
 import os
 import re
-import shlex
-import shutil
 import sys
 from pathlib import Path
 
@@ -34,16 +32,34 @@ from sphshock.studies.grid import (
     LOG_DIR,
     NUMBER_PATTERN,
     RUN_DIR,
-    Study,
     path_pattern,
 )
+from sphshock.studies.registry import STUDIES, study_named
 from sphshock.studies.stability import STABILITY_DIR
 from sphshock.studies.treatments import TREATMENTS_DIR
 
-try:
-    STUDY = Study(config)
-except StudyError as err:
-    raise WorkflowError(f"config: {err}")
+
+def configured_study(name, prefix="config"):
+    """The study `name` of sphshock.studies.registry (one interface: cases, scenes, run
+    arguments, case tables, summary and figure options), or None without its config block."""
+    if not STUDIES[name].configured(config):
+        return None
+    try:
+        return study_named(name, config)
+    except StudyError as err:
+        raise WorkflowError(f"{prefix}: {err}")
+
+
+STUDY = configured_study("sweep")
+
+# What `sphshock cases` is handed to rebuild this config: the config files in the order
+# Snakemake merged them (the Snakefile's, then --configfile's), and --config KEY=VALUE for
+# the top-level keys they do not give as `config` has them (Snakemake's --config).
+CONFIG_ARGUMENTS = config_arguments(
+    config,
+    [f for f in workflow.configfiles if f not in workflow.overwrite_configfiles]
+    + list(workflow.overwrite_configfiles),
+)
 
 # Jobs run `sphshock` of the environment Snakemake runs in, also when that environment is
 # not activated: its bin directory goes first on the jobs' PATH.
@@ -88,20 +104,6 @@ def sphshock(*argv, log, append=False, show=None):
         print(Path(show).read_text(), end="")
 
 
-def timed_runs(scene, sets, out, repeats, log):
-    """An effect run timed `repeats` times; the run with the smallest solver CPU time is kept."""
-    runs = Path(f"{out}.runs")
-    shutil.rmtree(runs, ignore_errors=True)
-    runs.mkdir(parents=True)
-    open(log, "w").close()
-    for k in range(1, repeats + 1):
-        run_file = runs / f"{k}.nc"
-        sphshock("run", scene, "--out", run_file, "--accept-unstable", *sets, log=log, append=True)
-    fastest = sorted(runs.glob("*.nc"))
-    sphshock("accuracy", "keep-fastest", *fastest, "--out", out, log=log, append=True)
-    shutil.rmtree(runs)
-
-
 def case_of(wildcards):
     """The case a job's wildcards name (refuses non-canonical numbers such as 0.40)."""
     try:
@@ -110,20 +112,13 @@ def case_of(wildcards):
         raise WorkflowError(f"config: {err}")
 
 
-def study_layouts(study=None):
-    """Layouts that have cases in a study (default the main one), in the order of the config."""
-    study = study or STUDY
-    used = {case.layout for case in study.cases}
-    return [name for name in study.layout_names if name in used]
-
-
-# study directory -> (study, the config section whose reference_cells it may set)
-SUMMARIZED = {"results": (STUDY, "summary")}
+# study directory -> the study summarised there by `sphshock summarize` (its summary_dir)
+SUMMARIZED = {STUDY.summary_dir: STUDY}
 
 
 def summarized(wildcards):
     try:
-        return SUMMARIZED[wildcards.study_dir][0]
+        return SUMMARIZED[wildcards.study_dir]
     except KeyError:
         raise WorkflowError(
             f"{wildcards.study_dir}/: no study of this config is summarised "
@@ -132,17 +127,7 @@ def summarized(wildcards):
 
 
 def summarized_layouts(wildcards):
-    return study_layouts(summarized(wildcards))
-
-
-def summarized_reference_option(wildcards):
-    return reference_cells_option(SUMMARIZED[wildcards.study_dir][1])
-
-
-def reference_cells_option(section="summary"):
-    """--reference-cells of the config section, else of `summary:`, else none."""
-    cells = config[section].get("reference_cells") or config["summary"]["reference_cells"]
-    return ["--reference-cells", int(cells)] if cells else []
+    return summarized(wildcards).used_layouts()
 
 
 def figure_n_per_length():

@@ -9,14 +9,10 @@ from sphshock.studies.impact import (
     BENCHMARK_DIR as IMPACT_BENCHMARK_DIR,
     IMPACT_DIR,
     LOG_DIR as IMPACT_LOG_DIR,
-    ImpactStudy,
     path_pattern as impact_path_pattern,
 )
 
-try:
-    IMPACT = ImpactStudy(config) if config.get("impact") else None
-except StudyError as err:
-    raise WorkflowError(f"config: {err}")
+IMPACT = configured_study("impact")
 
 IMPACT_FIGURE = f"{FIGURES}/impact/transmitted_stress.png"
 # the study's part of `all` (none without the config block)
@@ -39,7 +35,15 @@ if IMPACT is not None:
         params:
             cases=IMPACT.case_digest(),
         run:
-            IMPACT.write_case_table(output[0], log=log[0])
+            sphshock(
+                "cases",
+                *CONFIG_ARGUMENTS,
+                "--study",
+                IMPACT.name,
+                "--out",
+                output[0],
+                log=log[0],
+            )
 
     rule impact_run:
         """One plate impact. A run that becomes unstable (tension: spall) writes its file
@@ -58,8 +62,8 @@ if IMPACT is not None:
             velocity=NUMBER_PATTERN,
         threads: 1
         resources:
-            mem_mb=2000,
-            runtime=10,
+            mem_mb=lambda wildcards: IMPACT.memory_mb(IMPACT.case_from_wildcards(wildcards)),
+            runtime=lambda wildcards: IMPACT.runtime_minutes(IMPACT.case_from_wildcards(wildcards)),
         params:
             code=code_digest("run"),
             scene_digest=IMPACT.scene_digest(),
@@ -91,11 +95,10 @@ if IMPACT is not None:
             "logs/impact/summary.log",
         params:
             code=code_digest("impact"),
-            margin=config["impact"]["margin_h"],
+            options=IMPACT.summary_options(),
         run:
             sphshock(
-                "impact",
-                "summarize",
+                *IMPACT.summary_verb,
                 *input.runs,
                 "--out",
                 output.nc,
@@ -103,8 +106,7 @@ if IMPACT is not None:
                 output.csv,
                 "--text",
                 output.text,
-                "--margin-h",
-                params.margin,
+                *params.options,
                 log=log[0],
             )
 
@@ -123,4 +125,4 @@ if IMPACT is not None:
         params:
             code=code_digest("impact"),
         run:
-            sphshock("impact", "figure", input.summary, "--out", output[0], log=log[0])
+            sphshock(*IMPACT.figure_verb, input.summary, "--out", output[0], log=log[0])

@@ -3,18 +3,13 @@
 # made by the rules of summarize.smk (per layout, then merged); `sphshock stability-map`
 # classifies the cases, reads off the limiting density ratio per alpha_rho and draws the map.
 
-from sphshock.studies.stability import stability_study
-
-try:
-    STABILITY = stability_study(config) if config.get("stability") else None
-except StudyError as err:
-    raise WorkflowError(f"config: stability: {err}")
+STABILITY = configured_study("stability", "config: stability")
 
 STABILITY_SUMMARY = f"{STABILITY_DIR}/summary.nc"
 
 
 if STABILITY is not None:
-    SUMMARIZED[STABILITY_DIR] = (STABILITY, "stability")  # summary: summarize.smk
+    SUMMARIZED[STABILITY.summary_dir] = STABILITY  # summary: summarize.smk
 
     localrules:
         stability_map,
@@ -33,19 +28,12 @@ if STABILITY is not None:
             "logs/stability/map.log",
         params:
             code=code_digest("stability-map"),
-            measure=config["stability"]["measure"],
-            threshold=config["stability"]["threshold"],
-            n=config["stability"].get("n_per_length") or STABILITY.cases[0].n_per_length,
+            options=STABILITY.figure_options(),
         run:
             sphshock(
-                "stability-map",
+                *STABILITY.figure_verb,
                 input.summary,
-                "--measure",
-                params.measure,
-                "--threshold",
-                params.threshold,
-                "--n-per-length",
-                params.n,
+                *params.options,
                 "--cases",
                 output.cases,
                 "--limits",

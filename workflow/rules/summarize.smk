@@ -24,7 +24,7 @@ rule case_table:
     params:
         cases=STUDY.case_digest(),
     run:
-        STUDY.write_case_table(output[0], log=log[0])
+        sphshock("cases", *CONFIG_ARGUMENTS, "--study", STUDY.name, "--out", output[0], log=log[0])
 
 
 rule warm_exact_cache:
@@ -50,7 +50,17 @@ rule case_table_layout:
     params:
         cases=lambda wildcards: summarized(wildcards).case_digest(wildcards.layout),
     run:
-        summarized(wildcards).write_case_table(output[0], log=log[0], layout=wildcards.layout)
+        sphshock(
+            "cases",
+            *CONFIG_ARGUMENTS,
+            "--study",
+            summarized(wildcards).name,
+            "--layout",
+            wildcards.layout,
+            "--out",
+            output[0],
+            log=log[0],
+        )
 
 
 rule summarize_layout:
@@ -71,8 +81,7 @@ rule summarize_layout:
         "logs/summarize/{study_dir}/layout~{layout}.log",
     params:
         code=code_digest("summarize"),
-        margin_h=config["summary"]["margin_h"],
-        reference=lambda wildcards: summarized_reference_option(wildcards),
+        options=lambda wildcards: summarized(wildcards).summary_options(),
     run:
         sphshock(
             "summarize",
@@ -81,9 +90,7 @@ rule summarize_layout:
             output.nc,
             "--csv",
             output.csv,
-            "--margin-h",
-            params.margin_h,
-            *params.reference,
+            *params.options,
             log=log[0],
         )
 

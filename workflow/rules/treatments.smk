@@ -4,18 +4,13 @@
 # then merged); `sphshock treatments` reduces it per case, draws the work-precision
 # comparison and checks the headline on the paper's benchmark.
 
-from sphshock.studies.treatments import treatments_study
-
-try:
-    TREATMENTS = treatments_study(config) if config.get("treatments") else None
-except StudyError as err:
-    raise WorkflowError(f"config: treatments: {err}")
+TREATMENTS = configured_study("treatments", "config: treatments")
 
 TREATMENTS_SUMMARY = f"{TREATMENTS_DIR}/summary.nc"
 
 
 if TREATMENTS is not None:
-    SUMMARIZED[TREATMENTS_DIR] = (TREATMENTS, "summary")  # summary: summarize.smk
+    SUMMARIZED[TREATMENTS.summary_dir] = TREATMENTS  # summary: summarize.smk
 
     localrules:
         treatments,
@@ -32,12 +27,10 @@ if TREATMENTS is not None:
             "logs/treatments/compare.log",
         params:
             code=code_digest("treatments"),
-            layout=config["treatments"]["headline_layout"],
-            n=config["treatments"]["headline_n_per_length"],
-            layouts=study_layouts(TREATMENTS),
+            options=TREATMENTS.figure_options(),
         run:
             sphshock(
-                "treatments",
+                *TREATMENTS.figure_verb,
                 input.summary,
                 "--figure",
                 output.figure,
@@ -45,12 +38,7 @@ if TREATMENTS is not None:
                 output.table,
                 "--headline",
                 output.headline,
-                "--headline-layout",
-                params.layout,
-                "--headline-n",
-                params.n,
-                "--layouts",
-                *params.layouts,
+                *params.options,
                 log=log[0],
                 show=output.headline,
             )
