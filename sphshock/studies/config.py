@@ -63,28 +63,31 @@ def _read(path: Path) -> dict:
 
 
 def merged(config: dict, overwrite: dict) -> dict:
-    """`config` updated by `overwrite` as Snakemake merges config files: mappings merged key
-    by key, any other value (a list, a number) replaced."""
+    """A copy of `config` updated by `overwrite` as Snakemake updates a config: mappings
+    merged key by key (a key new to a mapping goes last), any other value replaced."""
     out = copy.deepcopy(config)
     for key, value in overwrite.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merged(out[key], value)
-        elif isinstance(value, dict):
-            out[key] = merged({}, value)
+        if isinstance(value, dict):
+            base = out.get(key)
+            out[key] = merged(base if isinstance(base, dict) else {}, value)
         else:
             out[key] = copy.deepcopy(value)
     return out
 
 
 def load_config(path: str | Path, *more: str | Path, settings=()) -> dict:
-    """A config file, or several merged as Snakemake merges ``--configfile`` files (the
-    first is the Snakefile's), then ``KEY=VALUE`` `settings` (a top-level key and its
-    value as YAML: what ``--config`` on Snakemake's command line gave); validated (see
-    `validated`)."""
+    """A config file, validated (see `validated`). With `more` files, the config Snakemake
+    makes of the Snakefile's ``configfile:`` `path` and ``--configfile`` `more` (in that
+    order): those merged, updated by `path`, then by them again (so their keys come first),
+    then ``KEY=VALUE`` `settings` (a top-level key and its value as YAML: what
+    ``--config`` on Snakemake's command line gave)."""
     paths = [Path(p) for p in (path, *more)]
-    data = {}
-    for p in paths:
-        data = merged(data, _read(p))
+    data = _read(paths[0])
+    if more:
+        overwrite = {}
+        for p in paths[1:]:
+            overwrite = merged(overwrite, _read(p))
+        data = merged(merged(overwrite, data), overwrite)
     for setting in settings:
         key, sep, text = setting.partition("=")
         if not sep or not key:
@@ -100,14 +103,15 @@ def load_config(path: str | Path, *more: str | Path, settings=()) -> dict:
 
 
 def config_arguments(config: dict, files) -> list[str]:
-    """What `load_config` needs to rebuild the (validated) `config`: the config `files` in
-    the order Snakemake merged them, then ``--config KEY=VALUE`` (the value as YAML) for
-    each top-level key the files do not give as `config` has it."""
+    """What `load_config` needs to rebuild the (validated) `config`: the config `files` (the
+    Snakefile's first, then the command line's), then ``--config KEY=VALUE`` (the value as
+    YAML) for each top-level key the files do not give as `config` has it, in the same
+    order too (the order of the layouts and variants is the order of the tables)."""
     from .base import yaml_value
 
-    rebuilt = validated(load_config(*files)) if files else {}
+    rebuilt = load_config(*files) if files else {}
     words = [str(f) for f in files]
     for key, value in config.items():
-        if rebuilt.get(key) != value:
+        if key not in rebuilt or yaml_value(rebuilt[key]) != yaml_value(value):
             words += ["--config", f"{key}={yaml_value(value)}"]
     return words

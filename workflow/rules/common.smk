@@ -52,9 +52,9 @@ def configured_study(name, prefix="config"):
 
 STUDY = configured_study("sweep")
 
-# What `sphshock cases` is handed to rebuild this config: the config files in the order
-# Snakemake merged them (the Snakefile's, then --configfile's), and --config KEY=VALUE for
-# the top-level keys they do not give as `config` has them (Snakemake's --config).
+# What `sphshock cases` is handed to rebuild this config: the config files (the Snakefile's,
+# then --configfile's; it merges them as Snakemake does), and --config KEY=VALUE for the
+# top-level keys they do not give as `config` has them (Snakemake's --config).
 CONFIG_ARGUMENTS = config_arguments(
     config,
     [f for f in workflow.configfiles if f not in workflow.overwrite_configfiles]
