@@ -116,6 +116,16 @@ def write_table(
     return Path(path)
 
 
+def option_words(*pairs) -> list[str]:
+    """The words of ``(option, value)`` pairs on a command line: ``--option VALUE`` each, the
+    value as text (a list value: one word per item)."""
+    words = []
+    for option, value in pairs:
+        values = value if isinstance(value, (list, tuple)) else [value]
+        words += [option, *map(str, values)]
+    return words
+
+
 def axes_pattern(axes, directory: str, suffix: str) -> str:
     """The wildcard pattern of a case's path over `axes`, e.g. for a Snakemake output."""
     return f"{directory}/" + "/".join(f"{axis}~{{{axis}}}" for axis in axes) + suffix

@@ -46,7 +46,15 @@ from sphshock.scene import SceneError, scene_from_dict
 from sphshock.scene_quantities import unit_system
 from sphshock.thermo.materials import load_materials
 
-from .base import CasePaths, StudyBase, axes_pattern, digest, format_value, read_base_scene
+from .base import (
+    CasePaths,
+    StudyBase,
+    axes_pattern,
+    digest,
+    format_value,
+    option_words,
+    read_base_scene,
+)
 from .config import StudyError, validated
 
 IMPACT_DIR = "results/impact"
@@ -204,7 +212,7 @@ class ImpactStudy(StudyBase):
         return {"stack": case.stack, "flyer": case.flyer, "velocity": case.velocity}
 
     def summary_options(self) -> list[str]:
-        return ["--margin-h", str(self.block["margin_h"])]
+        return option_words(("--margin-h", self.block["margin_h"]))
 
 
 # --- the study's dataset ------------------------------------------------------------------

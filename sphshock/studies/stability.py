@@ -46,6 +46,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .base import option_words
 from .grid import AXES, Study, density_ratio
 
 STABILITY_DIR = "results/stability"
@@ -96,14 +97,11 @@ class StabilityStudy(Study):
         first case's) of `sphshock stability-map`."""
         block = self.config["stability"]
         n = block.get("n_per_length") or self.cases[0].n_per_length
-        return [
-            "--measure",
-            str(block["measure"]),
-            "--threshold",
-            str(block["threshold"]),
-            "--n-per-length",
-            str(n),
-        ]
+        return option_words(
+            ("--measure", block["measure"]),
+            ("--threshold", block["threshold"]),
+            ("--n-per-length", n),
+        )
 
 
 def stability_study(config: dict, workdir: str | Path = ".") -> StabilityStudy:

@@ -23,6 +23,7 @@ import xarray as xr
 from sphshock.analysis.selection import MIN_PLATEAU_PARTICLES
 from sphshock.io import read_netcdf
 
+from .base import option_words
 from .grid import AXES, Case, Study, StudyError
 
 TREATMENTS_DIR = "results/treatments"
@@ -67,14 +68,11 @@ class TreatmentsStudy(Study):
         """The headline's layout and resolution and the figure's layouts, of
         `sphshock treatments`."""
         block = self.config["treatments"]
-        return [
-            "--headline-layout",
-            str(block["headline_layout"]),
-            "--headline-n",
-            str(block["headline_n_per_length"]),
-            "--layouts",
-            *self.used_layouts(),
-        ]
+        return option_words(
+            ("--headline-layout", block["headline_layout"]),
+            ("--headline-n", block["headline_n_per_length"]),
+            ("--layouts", self.used_layouts()),
+        )
 
 
 def treatments_study(config: dict, workdir: str | Path = ".") -> TreatmentsStudy:
