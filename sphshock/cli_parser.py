@@ -164,8 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
         "config",
         type=Path,
         nargs="+",
-        help="a workflow config, e.g. config/config.yaml (several: merged in order, as "
-        "Snakemake merges config files)",
+        help="a workflow config, e.g. config/config.yaml (several: the Snakefile's, then "
+        "those given with --configfile, merged as Snakemake merges them)",
     )
     p.add_argument("--commands", action="store_true", help="print the sphshock run commands")
     p.add_argument(
