@@ -5,7 +5,8 @@
 #   snakemake --report report.html                  the figures as a report
 #   config `impact:` adds the plate-impact study (workflow/rules/impact.smk, docs/impact.md)
 # The grid expansion lives in sphshock/studies/grid.py, the aggregation in
-# sphshock/studies/summary.py; every rule runs one `sphshock` verb.
+# sphshock/studies/summary.py; every study is one interface (sphshock/studies/base.py,
+# reached by name through sphshock/studies/registry.py); every rule runs one `sphshock` verb.
 
 
 configfile: "config/config.yaml"
