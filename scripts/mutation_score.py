@@ -47,7 +47,7 @@ MODULES = {
     ),
     "analysis.plateau_errors": (
         "sphshock/analysis/plateau_errors.py",
-        "tests/test_errors.py",
+        "tests/test_plateau_errors.py",
         "",
         False,
     ),

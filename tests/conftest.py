@@ -1,18 +1,7 @@
 """Shared fixtures: the paper's benchmark run once per test session and reused."""
 
-import functools
-
 import pytest
-
-from sphshock.scene import load_scene
-from sphshock.sph.effects import plan_effects
-from sphshock.sph.solver import run
-
-
-@functools.cache
-def cached_run(name: str, *overrides: str):
-    scene = load_scene(name, list(overrides))
-    return run(scene, plan_effects(scene), progress=False)
+from helpers.runs import cached_run
 
 
 @pytest.fixture(scope="session")

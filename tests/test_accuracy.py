@@ -355,7 +355,7 @@ def test_text_report_names_the_unstable_effect(tiny_effect_records):
 @pytest.mark.slow
 def test_accuracy_target_has_the_jobs_its_block_implies(tmp_path):
     # (that the default sweep has no accuracy job is test_workflow's DAG count test)
-    from test_workflow import job_counts, snakemake, workflow_copy
+    from helpers.workflow import job_counts, snakemake, workflow_copy
 
     work = workflow_copy(tmp_path / "wf")
     _, output = snakemake(work, "-n", "accuracy_cost")

@@ -14,12 +14,12 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+from helpers.workflow import wait_for_mark
 
 ROOT = Path(__file__).resolve().parents[1]
 HOOKS = Path(__file__).resolve().parent / "hooks"
@@ -205,14 +205,6 @@ def paused_run(cwd: Path, mark: Path) -> subprocess.Popen:
         proc.wait()
         raise
     return proc
-
-
-def wait_for_mark(mark: Path, proc, timeout: float = 120.0) -> None:
-    """Wait until the write hook has touched `mark` (or `proc` ended, or time ran out)."""
-    deadline = time.monotonic() + timeout
-    while not mark.exists() and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    assert mark.exists(), "the run never reached its write"
 
 
 def test_sigterm_during_the_write_removes_the_temporary_file(tmp_path):

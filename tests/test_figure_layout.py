@@ -296,7 +296,7 @@ def build_sweep(where: Path, wide: bool) -> tuple[xr.Dataset, list[Path]]:
 def data(request, tmp_path_factory):
     """The inputs of every figure: `wide`, the many-panel ones; `narrow`, as few panels as the
     data allow (for the figures whose width follows the data)."""
-    from test_errors import synthetic_run
+    from helpers.synthetic import synthetic_run
 
     wide = request.param == "wide"
     ds, runs = build_sweep(tmp_path_factory.mktemp(f"sweep-{request.param}"), wide)

@@ -17,7 +17,7 @@ Godunov reference runs with 2000 cells (its self-convergence is well below these
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import cached_run
+from helpers.runs import cached_run
 
 from sphshock import io
 from sphshock.analysis import plateau_errors as errors

@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from test_workflow import workflow_copy
+from helpers.workflow import workflow_copy
 
 from sphshock.studies.summary import summary_differences
 

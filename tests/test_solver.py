@@ -2,15 +2,11 @@
 
 import numpy as np
 import pytest
-from conftest import cached_run
+from helpers.runs import cached_run, contact_spread, first_plateau_means, state_at
 
 from sphshock.scene import load_scene
 from sphshock.sph.effects import plan_effects
 from sphshock.sph.solver import make_particles, run
-
-
-def state_at(result, t):
-    return result.states[result.times.index(t)]
 
 
 def test_particles_follow_eq_18():
@@ -37,12 +33,6 @@ def test_energy_is_only_dissipated(paper_runs):
         e = np.array([d.energy for d in result.output_diagnostics])
         assert np.all(e <= e[0] * (1 + 1e-12))
         assert e[-1] < e[0]
-
-
-def contact_spread(result, t, particles, quantity):
-    state = state_at(result, t)
-    values = state[quantity][particles]
-    return values.max() - values.min()
 
 
 def spacing_offset(result, t=0.1, x_range=(0.49, 0.53)):
@@ -160,33 +150,6 @@ def test_output_times_are_hit_exactly_with_a_cfl_time_step():
     result = run(scene, progress=False)
     assert result.times == [0.0, 0.0123, 0.05]
     assert result.completed
-
-
-def first_plateau_means(result, t=0.1, margin_h=4.0):
-    """Mean rho and p over the interior of the first shocked plateau at t = 0.1.
-
-    gamma and alpha are one material, so the gamma|alpha contact bounds nothing
-    in the exact solution: the plateau runs from the reflected to the transmitted
-    shock, less margin_h smoothing lengths at each end.
-    """
-    from sphshock.exact.solution import exact_solution
-
-    solution = exact_solution(result.scene, t)
-    shocked = [
-        pl
-        for pl in solution.plateaus
-        if pl.kind == "plateau"
-        and pl.disturbed
-        and pl.material in ("gamma", "alpha")
-        and pl.x_left < 0.6
-    ]
-    assert {pl.right_wave for pl in shocked} == {"contact", "shock"}
-    x_left, x_right = shocked[0].x_left, shocked[-1].x_right
-    state = state_at(result, t)
-    margin = margin_h * np.median(state["h"][(state["x"] > x_left) & (state["x"] < x_right)])
-    inside = (state["x"] > x_left + margin) & (state["x"] < x_right - margin)
-    assert inside.sum() > 30
-    return state["rho"][inside].mean(), state["p"][inside].mean(), shocked[0]
 
 
 # Signed relative errors of the first plateau's interior means (n_l = 400, t = 0.1) against

@@ -2,8 +2,6 @@
 without Snakemake."""
 
 import copy
-import itertools
-import math
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +9,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
+from helpers.workflow import expected_cases
 
 from sphshock.scene import load_scene
 from sphshock.studies import grid as st
@@ -19,21 +18,6 @@ from sphshock.studies.config import StudyError
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-
-
-def expected_cases(config) -> set:
-    """The union of the grids, computed here independently of sphshock.studies.grid."""
-    out = set()
-    for grid in config["grids"]:
-        for layout, n, ca, a in itertools.product(
-            grid["layout"], grid["n_per_length"], grid["Ca_ratio"], grid["alpha_rho"]
-        ):
-            if "density_ratio" in grid:
-                zs = [float(f"{d / math.sqrt(ca):.12g}") for d in grid["density_ratio"]]
-            else:
-                zs = grid.get("impedance_ratio", [1.0])
-            out |= {(layout, int(n), float(ca), float(z), float(a)) for z in zs}
-    return out
 
 
 @pytest.fixture(scope="module")

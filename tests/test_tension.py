@@ -11,8 +11,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import cached_run
-from test_riemann import conserves, row, table
+from helpers.runs import cached_run, conserves, row, table
 
 from sphshock.exact.solution import exact_solutions
 from sphshock.scene import SceneError, load_scene

@@ -10,8 +10,7 @@ diffuse across a contact in pressure equilibrium, and reach its stated plateau b
 
 import numpy as np
 import pytest
-from conftest import cached_run
-from test_solver import contact_spread, first_plateau_means
+from helpers.runs import cached_run, contact_spread, first_plateau_means
 
 from sphshock.scene import load_scene
 from sphshock.sph.effects import plan_effects

@@ -16,7 +16,6 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -24,29 +23,22 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from test_bad_input import wait_for_mark
-from test_study import expected_cases
+from helpers.workflow import (
+    ENV,
+    ROOT,
+    SNAKEMAKE,
+    expected_cases,
+    job_counts,
+    snakemake,
+    wait_for_mark,
+    workflow_copy,
+)
 
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-ENV = {
-    **os.environ,
-    "PATH": os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]),
-}
 PACKAGE = ROOT / "sphshock"
 # (--configfile takes several files: targets go before it, further files after it)
 TEST_CONFIG = ["--configfile", "config/test.yaml"]
 
 pytestmark = pytest.mark.slow  # each test runs Snakemake (the sweep fixture: ~35 s)
-
-
-def workflow_copy(where: Path) -> Path:
-    """The workflow's files (not results/, logs/ or .snakemake/) in a fresh directory."""
-    where.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(ROOT / "Snakefile", where / "Snakefile")
-    for name in ("workflow", "config", "profiles"):
-        shutil.copytree(ROOT / name, where / name)
-    return where
 
 
 def package_copy(where: Path) -> Path:
@@ -63,36 +55,6 @@ def env_with(python_path: Path | None) -> dict:
         **ENV,
         "PYTHONPATH": os.pathsep.join([str(python_path), os.environ.get("PYTHONPATH", "")]),
     }
-
-
-def snakemake(workdir: Path, *args, check: bool = True, timeout: float = 300, env=None):
-    proc = subprocess.run(
-        SNAKEMAKE + list(args),
-        cwd=workdir,
-        env=env or ENV,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
-    output = proc.stdout + proc.stderr
-    if check and proc.returncode != 0:
-        raise AssertionError(
-            f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{output[-6000:]}"
-        )
-    return proc.returncode, output
-
-
-def job_counts(output: str) -> dict:
-    """The 'Job stats' table of Snakemake's output as {rule: count} (empty if none)."""
-    if "Job stats:" not in output:
-        return {}
-    counts = {}
-    for line in output.split("Job stats:", 1)[1].splitlines()[3:]:
-        parts = line.split()
-        if len(parts) != 2 or not parts[1].isdigit():
-            break
-        counts[parts[0]] = int(parts[1])
-    return counts
 
 
 def merged_config(*files) -> dict:

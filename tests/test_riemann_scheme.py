@@ -9,9 +9,8 @@ the issue is not reached, the test states what the scheme reaches, and docs/sche
 
 import numpy as np
 import pytest
-from conftest import cached_run
+from helpers.runs import cached_run, conserves, row, table
 
-from sphshock.analysis import plateau_errors as errors
 from sphshock.analysis.resolution import confirms
 from sphshock.exact.solution import exact_solution
 from sphshock.scene import scene_from_dict
@@ -19,30 +18,6 @@ from sphshock.sph import output, solver
 from sphshock.sph.solver import run
 
 RIEMANN = ("numerics.scheme=riemann", "numerics.dt=null")  # alpha_rho: the scheme's own, 1
-
-
-def table(result, times=None, n_cells=2000):
-    return errors.error_table(
-        output.run_dataset(result), times=times, n_cells=n_cells
-    ).to_dataframe()
-
-
-def row(frame, t, label):
-    """The error-table row at time t whose label starts with `label`."""
-    hit = frame[(abs(frame.time - t) < 1e-9) & frame.label.str.startswith(label)]
-    assert len(hit) == 1, (t, label, list(frame.label[abs(frame.time - t) < 1e-9]))
-    return hit.iloc[0]
-
-
-def conserves(result, momentum=1e-13):
-    """Momentum to round-off, and the mechanical energy never above any earlier value."""
-    samples = sorted(result.output_diagnostics + result.history, key=lambda d: d.time)
-    first = samples[0]
-    scale = abs(first.momentum) or first.mass * max(abs(la.u) for la in result.scene.layers)
-    drift = max(abs(d.momentum - first.momentum) for d in samples) / scale
-    energy = np.array([d.energy for d in samples])
-    rise = np.max(np.diff(energy)) / energy[0]
-    return drift <= momentum and rise <= 0.0, (drift, rise)
 
 
 # --- the paper's sandwich ---------------------------------------------------------------------
