@@ -409,8 +409,12 @@ def test_summary_differences_see_results_not_costs(fake_cases):
     b = a.copy(deep=True)
     assert sm.summary_differences(a, b)[0] == []
     b["job_wall_seconds"] = b["job_wall_seconds"] * 2
+    # the accuracy study's ratios of timings are costs too
+    a["effect_time_ratio"] = a["job_wall_seconds"] / 3.0
+    b["effect_time_ratio"] = a["effect_time_ratio"] * 1.5
     problems, compared = sm.summary_differences(a, b)
     assert problems == [] and "job_wall_seconds" not in compared and "completed" in compared
+    assert "effect_time_ratio" not in compared
     values = b["rho_mean_rel_error"].values
     index = tuple(np.argwhere(np.isfinite(values))[0])
     values[index] = np.nextafter(values[index], np.inf)

@@ -397,7 +397,7 @@ def merge_summary_files(paths) -> tuple[xr.Dataset, pd.DataFrame]:
 
 
 # Variables that measure cost, not results: they differ between any two runs.
-COST_PATTERN = re.compile(r"seconds|rss|per_second|_mb$")
+COST_PATTERN = re.compile(r"seconds|rss|per_second|_mb$|time_ratio")
 
 
 def summary_differences(a: xr.Dataset, b: xr.Dataset) -> tuple[list[str], list[str]]:
