@@ -84,7 +84,7 @@ class PaperScheme:
             inv_ca,
             np.asarray(particles.layer, np.int64),
             _boundaries(particles.rho0, inv_ca),
-            *ks.no_eos(particles.count),
+            *ks.no_eos(),
         )
 
     def initial_energy(self, particles) -> np.ndarray:

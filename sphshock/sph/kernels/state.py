@@ -183,6 +183,6 @@ def no_bodies() -> Bodies:
     )  # fmt: skip
 
 
-def no_eos(n: int) -> tuple[np.ndarray, np.ndarray]:
+def no_eos() -> tuple[np.ndarray, np.ndarray]:
     """eos_kind and eos_params of a barotropic run (not read)."""
     return np.zeros(0, np.int64), np.zeros((0, N_PARAMS))
