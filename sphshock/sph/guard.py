@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -62,10 +61,11 @@ def diagnostics(state: dict, particles, t: float, step: int, leapfrog=None) -> D
     )
 
 
-def step_failure(status, bad, state, particles, scene: Scene, t, step) -> dict:
+def step_failure(status, bad, arrays: dict, particles, scene: Scene, t, step) -> dict:
+    """The failure record of particle `bad` breaking criterion `status`; `arrays` holds the
+    state's x, rho, u and h (`RunState.checked`, or a synchronised state)."""
     quantity = kernels.STATUS_NAMES[status]
-    stage = state.stage
-    values = {"x": state.lf.x[bad], "rho": stage.rho[bad], "u": stage.u[bad], "h": stage.h[bad]}
+    values = {k: arrays[k][bad] for k in ("x", "rho", "u", "h")}
     material = scene.material_names[particles.material[bad]]
     detail = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
     message = (
@@ -103,8 +103,7 @@ def state_failure(snapshot: dict, particles, scene: Scene, t, step) -> dict | No
         return None
     bad = int(np.argmax(broken))
     status = next(code for code, where in checks if where[bad])
-    view = SimpleNamespace(x=x, rho=rho, u=u, h=h)
-    return step_failure(status, bad, view, particles, scene, t, step)
+    return step_failure(status, bad, snapshot, particles, scene, t, step)
 
 
 def conservation_failure(first: Diagnostics, now: Diagnostics, scene: Scene) -> dict | None:

@@ -85,6 +85,12 @@ class RunState:
         return self.scheme.synchronised(self.lf, self.stage, self.fixed, self.dt_prev)
 
     @property
+    def checked(self) -> dict:
+        """x and the predicted rho, u, h: the state the kernel's stability guard checked."""
+        stage = self.stage
+        return {"x": self.lf.x, "rho": stage.rho, "u": stage.u, "h": stage.h}
+
+    @property
     def energy_leapfrog(self) -> float | None:
         """sum m (u^2/2 + e) of the half-step state (the energy equation's invariant)."""
         if not self.scheme.energy:

@@ -215,7 +215,7 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
                 t = t_out - (n_seg - done) * dt
             step += steps_done
             if status != kernels.STATUS_OK:
-                result.failure = step_failure(status, bad, state, particles, scene, t, step)
+                result.failure = step_failure(status, bad, state.checked, particles, scene, t, step)
                 break
             synced = state.synchronised()
             sample = diagnostics(synced, particles, t, step, state)
