@@ -9,11 +9,12 @@ total-Lagrangian run (hard-receding). Only the public API both versions share is
 (`scene.load_scene`, `sph.solver.run`).
 
 Each round starts one process per version (in alternating order), which runs every case
-once after a warm-up run and prints its ns per particle-step; the ratio this/other is
-taken within each round and its median over the rounds reported (a noisy machine slows
-both versions of a round alike). The cold compile: one process per version on an empty
-Numba cache compiles the variants of paper, riemann, the energy equation and
-total-Lagrangian SPH in turn (`RunResult.compile_seconds` of a short run of each).
+three times after a warm-up run and prints its ns per particle-step of CPU time (the
+fastest of the three; the run is one thread, so its CPU time is what a busy machine
+disturbs least, and the wall time is recorded beside it); the ratio this/other is taken
+within each round and its median over the rounds reported. The cold compile: one process
+per version on an empty Numba cache compiles the variants of paper, riemann, the energy
+equation and total-Lagrangian SPH in turn (`RunResult.compile_seconds` of a short run of each).
 Every case must give the same final state in both versions (its rho summed, as hex).
 
 Writes benchmarks/results/versions.json and .md, with the CPU model and load averages.
@@ -40,7 +41,7 @@ ENERGY_BASE = ["numerics.scheme=riemann", "numerics.dt=null", "n_per_length=400"
 EFFECTS_BASE = ["n_per_length=1600", "t_end=0.1", "output_times=[]", "layers.0.u=0.1"]
 CASES = {
     "solver: paper n400": ("zisis2013", ["n_per_length=400"]),
-    "solver: paper n1600": ("zisis2013", ["n_per_length=1600", "t_end=0.1"]),
+    "solver: paper n1600": ("zisis2013", ["n_per_length=1600", "t_end=0.1", "output_times=[]"]),
     "solver: riemann dt n400": (
         "zisis2013",
         ["n_per_length=400", "numerics.scheme=riemann", "numerics.alpha_rho=null"],
@@ -48,7 +49,7 @@ CASES = {
     "solver: riemann adaptive n400": ("zisis2013", ["n_per_length=400", *RIEMANN_ADAPTIVE]),
     "solver: riemann adaptive n1600": (
         "zisis2013",
-        ["n_per_length=1600", "t_end=0.1", *RIEMANN_ADAPTIVE],
+        ["n_per_length=1600", "t_end=0.1", "output_times=[]", *RIEMANN_ADAPTIVE],
     ),
     "energy: barotropic": ("homogeneous", ENERGY_BASE),
     "energy: stiffened gas": (
@@ -86,14 +87,18 @@ import json, sys
 from sphshock.scene import load_scene
 from sphshock.sph.solver import run
 cases = json.loads(sys.argv[1])
+REPEATS = 3
 out = {}
 for name, (scene, sets) in cases.items():
     scene = load_scene(scene, sets)
     run(scene, progress=False)
-    result = run(scene, progress=False)
+    results = [run(scene, progress=False) for _ in range(REPEATS)]
+    result = min(results, key=lambda r: r.cpu_seconds)
     assert result.completed, (name, result.failure)
+    per = 1e9 / (result.steps * result.particles.count)
     out[name] = {
-        "ns": 1e9 * result.wall_seconds / (result.steps * result.particles.count),
+        "ns": per * result.cpu_seconds,
+        "wall_ns": per * min(r.wall_seconds for r in results),
         "rho": float(result.states[-1]["rho"].sum()).hex(),
     }
 print(json.dumps(out))
@@ -161,11 +166,15 @@ def main() -> None:
         this = np.array([t[case]["ns"] for t in times["this"]])
         other = np.array([t[case]["ns"] for t in times["other"]])
         same = {t[case]["rho"] for t in times["this"]} == {t[case]["rho"] for t in times["other"]}
+        wall = np.array([t[case]["wall_ns"] for t in times["this"]]) / np.array(
+            [t[case]["wall_ns"] for t in times["other"]]
+        )
         rows[case] = {
             "this_ns_median": float(np.median(this)),
             "other_ns_median": float(np.median(other)),
             "ratio_median": float(np.median(this / other)),
             "ratio_range": [float((this / other).min()), float((this / other).max())],
+            "wall_ratio_median": float(np.median(wall)),
             "same_result": same,
         }
     report = {
@@ -185,14 +194,16 @@ def main() -> None:
         f"other {report['other']}; {args.rounds} rounds; load average (1 min) "
         + ", ".join(f"{x[0]:.2f}" for x in load),
         "",
-        "| case | this ns/particle-step | other | this/other (median, range) | same result |",
-        "|---|---|---|---|---|",
+        "| case | this ns/particle-step (CPU) | other | this/other (median, range) | "
+        "wall this/other | same result |",
+        "|---|---|---|---|---|---|",
     ]
     for case, row in rows.items():
         low, high = row["ratio_range"]
         lines.append(
             f"| {case} | {row['this_ns_median']:.1f} | {row['other_ns_median']:.1f} | "
-            f"{row['ratio_median']:.3f} ({low:.3f}-{high:.3f}) | {row['same_result']} |"
+            f"{row['ratio_median']:.3f} ({low:.3f}-{high:.3f}) | {row['wall_ratio_median']:.3f} | "
+            f"{row['same_result']} |"
         )
     lines += ["", "| cold compile (s) | this | other |", "|---|---|---|"]
     for variant in COMPILE_CASES:
