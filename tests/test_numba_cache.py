@@ -90,3 +90,29 @@ def test_without_the_lock_the_race_is_real(tmp_path):
     1 cache hit). Shows that the test above reaches the race rather than passing by timing."""
     load = _race(tmp_path, "unlocked")
     assert load.returncode != 0 or load.stdout.split() != ["1.5", "7", "2"], load.stdout
+
+
+def test_kernels_that_call_the_eos_are_cached_under_a_digest_of_it():
+    """Numba's cache checks only the defining module's source: the SPH kernels, the exact
+    kernels and the real Godunov reference call thermo/eos.py, so each is cached in a
+    directory named after a digest of its own sources and eos.py (an edit of eos.py
+    gives them a fresh cache)."""
+    from pathlib import Path
+
+    from sphshock import numba_cache
+    from sphshock.exact import godunov_real
+    from sphshock.exact import kernels as exact_kernels
+    from sphshock.sph import kernels as sph_kernels
+    from sphshock.thermo import eos
+
+    for name, module, function in [
+        ("godunov-real", godunov_real, godunov_real.godunov_real_run),
+        ("exact", exact_kernels, exact_kernels.godunov_run),
+    ]:
+        files = (module.__file__, eos.__file__)
+        expected = numba_cache.digest_cache_dir(name, files, Path(module.__file__).parent)
+        assert Path(function._cache._cache_path).parent.name == Path(expected).name, name
+    expected = numba_cache.digest_cache_dir("kernels", sph_kernels.sources(), Path("."))
+    path = Path(sph_kernels.advance._cache._cache_path)
+    assert path.parent.name == Path(expected).name
+    assert Path(eos.__file__) in sph_kernels.sources()

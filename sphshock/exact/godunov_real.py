@@ -26,15 +26,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numba import njit
+from numba.core import config as numba_config
 
 from sphshock import numba_cache
 from sphshock.exact.base import RealMaterialError
+from sphshock.thermo import eos
 from sphshock.thermo.eos import eos_state
 
 numba_cache.install()
+# The kernels call eos_state of thermo/eos.py, whose source Numba's cache does not check:
+# they are cached under a digest of both modules (CACHE_DIR restored after them).
+_user_cache_dir = numba_config.CACHE_DIR
+numba_config.CACHE_DIR = numba_cache.digest_cache_dir(
+    "godunov-real", (__file__, eos.__file__), Path(__file__).parent / "__pycache__"
+)
 
 # The shock slope A of a Tillotson material's face impedance: Us ~ c + 1.5 up, typical of
 # metals (the face solver's estimate only; the update stays conservative).
@@ -127,6 +136,9 @@ def godunov_real_run(mass, V, u, E, kind, q, slope, x_face, times, cfl, out):
             out[k, 3, i] = pi
             out[k, 4, i] = e
     return steps
+
+
+numba_config.CACHE_DIR = _user_cache_dir
 
 
 @dataclass(frozen=True)
