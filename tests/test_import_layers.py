@@ -25,6 +25,7 @@ LAYERS = {
     "sphshock.checks": 0,
     "sphshock.console": 0,
     "sphshock.numba_cache": 0,
+    "sphshock.yamlio": 0,
     "sphshock.thermo": 0,
     "sphshock.exact": 1,
     "sphshock.sph": 2,

@@ -51,8 +51,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-import yaml
 
+from sphshock import yamlio
 from sphshock.console import command
 from sphshock.exact.godunov import level_crossings
 from sphshock.exact.solution import ExactSolution, exact_solutions
@@ -126,7 +126,7 @@ def run_scene(ds: xr.Dataset) -> Scene:
             "the dataset has no 'scene' attribute (the scene YAML of the run); "
             "is it an sphshock run?"
         ) from None
-    return scene_from_dict(yaml.safe_load(text), source="dataset attribute 'scene'")
+    return scene_from_dict(yamlio.load(text), source="dataset attribute 'scene'")
 
 
 def particle_layers(ds: xr.Dataset, scene: Scene) -> np.ndarray:

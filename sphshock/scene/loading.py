@@ -16,6 +16,7 @@ from pathlib import Path
 import yaml
 from pydantic import ValidationError
 
+from .. import yamlio
 from ..checks import InputError
 from .model import LATTICE_TOL, Scene
 
@@ -87,7 +88,7 @@ def scene_from_dict(
 
 def _read_yaml(path, source: str) -> dict:
     try:
-        data = yaml.safe_load(
+        data = yamlio.load(
             Path(path).read_text() if isinstance(path, (str, Path)) else path.read_text()
         )
     except yaml.YAMLError as err:
@@ -121,7 +122,7 @@ def _parse_overrides(overrides, source):
                 "e.g. numerics.alpha_rho=0.1"
             )
         try:
-            value = yaml.safe_load(text)
+            value = yamlio.load(text)
         except yaml.YAMLError:
             raise SceneError(
                 f"scene {source!r}: override {item!r}: the value is not valid YAML"

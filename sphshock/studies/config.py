@@ -11,6 +11,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from sphshock import yamlio
 from sphshock.checks import InputError
 
 SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
@@ -22,7 +23,7 @@ class StudyError(InputError):
 
 @functools.cache
 def _validator_class():
-    schema = yaml.safe_load(SCHEMA_PATH.read_text())
+    schema = yamlio.load(SCHEMA_PATH.read_text())
     base = jsonschema.validators.validator_for(schema)
     check_properties = base.VALIDATORS["properties"]
 
@@ -41,7 +42,8 @@ def validated(config: dict) -> dict:
     """A copy of `config` with the schema's defaults filled in, or `StudyError` naming the
     first key that breaks the schema (validating twice gives the same dict)."""
     cls, schema = _validator_class()
-    config = copy.deepcopy(config)
+    # a config Snakemake read (YAML 1.1) holds "4e-4" as text: the number sphshock reads
+    config = yamlio.numbers_in(copy.deepcopy(config))
     error = jsonschema.exceptions.best_match(cls(schema).iter_errors(config))
     if error is not None:
         where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
@@ -54,7 +56,7 @@ def validated(config: dict) -> dict:
 
 def _read(path: Path) -> dict:
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yamlio.load(path.read_text())
     except (OSError, yaml.YAMLError) as err:
         raise StudyError(f"{path}: cannot read the config: {err}".replace("\n", " ")) from None
     if not isinstance(data, dict):
@@ -93,7 +95,7 @@ def load_config(path: str | Path, *more: str | Path, settings=()) -> dict:
         if not sep or not key:
             raise StudyError(f"--config {setting!r}: give KEY=VALUE (the value as YAML)")
         try:
-            data[key] = yaml.safe_load(text)
+            data[key] = yamlio.load(text)
         except yaml.YAMLError as err:
             raise StudyError(f"--config {key}: {err}".replace("\n", " ")) from None
     try:

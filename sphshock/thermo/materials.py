@@ -15,8 +15,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
+from .. import yamlio
 from .units import parse_quantity, registry
 
 LIBRARY = Path(__file__).with_name("materials.yaml")
@@ -111,7 +110,7 @@ def parse_material(key: str, entry: dict) -> Material:
 def load_materials(path: str | Path | None = None) -> dict[str, Material]:
     """Every material of a library file (default: the package's `materials.yaml`)."""
     text = Path(path or LIBRARY).read_text(encoding="utf-8")
-    data = yaml.safe_load(text) or {}
+    data = yamlio.load(text) or {}
     return {key: parse_material(key, entry) for key, entry in data.items()}
 
 
