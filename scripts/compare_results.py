@@ -41,7 +41,8 @@ def main() -> int:
             bad += 1
             continue
         status, text = compare(args.first / rel, twin)
-        counts[group, "same" if status == 0 else "differ"] += 1
+        # sphshock compare: 0 equal, 4 differ, anything else an error (a file not readable)
+        counts[group, {0: "same", 4: "differ"}.get(status, "error")] += 1
         if status:
             bad += 1
             print(f"{rel}:\n  " + text.replace("\n", "\n  "))
@@ -53,7 +54,10 @@ def main() -> int:
     for rel in extra:
         print(f"only in {args.second}: {rel}")
     for group in sorted({g for g, _ in counts}):
-        parts = ", ".join(f"{counts[group, k]} {k}" for k in ("same", "differ", "missing"))
+        kinds = ("same", "differ", "missing", "error")
+        parts = ", ".join(
+            f"{counts[group, k]} {k}" for k in kinds if counts[group, k] or k != "error"
+        )
         print(f"{group}/: {parts}")
     print(f"{len(files)} files compared, {bad} differ or are missing, {len(extra)} extra")
     return 1 if bad or extra else 0

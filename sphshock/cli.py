@@ -35,7 +35,14 @@ from .checks import (
     read_run,
     sole_writer,
 )
-from .cli_parser import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_UNSTABLE, build_parser
+from .cli_parser import (
+    EXIT_BAD_INPUT,
+    EXIT_DIFFER,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_UNSTABLE,
+    build_parser,
+)
 from .scene import builtin_scenes, load_scene
 
 log = logging.getLogger(__name__)  # "sphshock.cli", a child of console's "sphshock"
@@ -65,7 +72,19 @@ def main(argv: list[str] | None = None) -> int:
     command = console.set_command(list(sys.argv[1:] if argv is None else argv))
     try:
         with console.to_file(args.log), console.at_level(level):
-            return _dispatch(args)
+            try:
+                return _dispatch(args)
+            except KeyboardInterrupt:
+                # Ctrl-C: the writers under way have removed their temporary files (as for
+                # SIGTERM), so nothing half-written is left for a rerun to trust
+                if args.debug:
+                    raise
+                log.error(
+                    "sphshock %s: interrupted (Ctrl-C); nothing half-written was left, "
+                    "rerun the command to make its outputs",
+                    args.command,
+                )
+                return EXIT_INTERRUPTED
     finally:
         console.reset_command(command)
         if main_thread:
@@ -406,7 +425,7 @@ def cmd_compare(args) -> int:
         f"{len(problems)} differences ({args.first} against {args.second})",
         file=console.out(),
     )
-    return 1 if problems else 0
+    return EXIT_DIFFER if problems else 0
 
 
 FIGURE_OPTIONS = {

@@ -9,9 +9,20 @@ from pathlib import Path
 
 from . import __version__, console
 
+# the exit statuses of the command (its --help lists them: EXIT_STATUSES)
 EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
 EXIT_UNSTABLE = 3
+EXIT_DIFFER = 4
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports Ctrl-C
+EXIT_STATUSES = f"""exit status:
+  0    done (compare: the files are equal)
+  {EXIT_INTERNAL}    an error inside sphshock (one line; --debug shows the traceback)
+  {EXIT_BAD_INPUT}    bad input: a scene, config, file or setting (one line naming it and the fix),
+       or a run that would not fit in memory or could not finish; nothing written
+  {EXIT_UNSTABLE}    run: the run went unstable (its file is written, status failed)
+  {EXIT_DIFFER}    compare: the files differ (each difference on its own line)
+  {EXIT_INTERRUPTED}  interrupted (Ctrl-C); 143 for SIGTERM: nothing half-written is left"""
 DEFAULT_MARGIN_H = 4.0
 FIGURES = (
     "errors-vs-alpha-rho",
@@ -53,6 +64,13 @@ class _Formatter(argparse.HelpFormatter):
         return text
 
 
+class _EpilogFormatter(_Formatter):
+    """The command's own help: its epilog (the exit statuses) keeps its lines."""
+
+    def _fill_text(self, text, width, indent):
+        return text if text.startswith("exit status:") else super()._fill_text(text, width, indent)
+
+
 def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
     if many:
         parser.add_argument("scenes", nargs="+", help="built-in scene names or YAML paths")
@@ -81,7 +99,12 @@ def _margin_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="sphshock", description=DESCRIPTION)
+    parser = _Parser(
+        prog="sphshock",
+        description=DESCRIPTION,
+        epilog=EXIT_STATUSES,
+        formatter_class=_EpilogFormatter,
+    )
     parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
     parser.add_argument(
         "--debug", action="store_true", help="show the traceback of an error, not one line"
@@ -224,7 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p = verb(
         "compare",
-        "compare two summaries in everything but costs and provenance; exit 1 when they differ",
+        "compare two summaries (or two runs) in everything but costs and provenance; "
+        f"exit {EXIT_DIFFER} when they differ, 0 when they are equal",
     )
     p.add_argument("first", type=Path, help="a summary (.nc)")
     p.add_argument("second", type=Path, help="another summary (.nc)")

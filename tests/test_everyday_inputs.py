@@ -10,6 +10,7 @@ the rows of docs/testing.md's table (the exit status and the one line of each in
 """
 
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -133,3 +134,86 @@ def test_config_with_exponent_loads(tmp_path):
     snakemake_read = yaml.safe_load((tmp_path / "c.yaml").read_text())
     assert snakemake_read["time_step"]["cfl"] == "5e-2"
     assert validated(snakemake_read)["time_step"]["cfl"] == 0.05
+
+
+# --- Ctrl-C -------------------------------------------------------------------------------
+
+HOOKS = Path(__file__).resolve().parent / "hooks"
+
+
+def interrupted(proc: subprocess.Popen) -> tuple[int, str]:
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    return proc.returncode, err
+
+
+def test_ctrl_c_during_the_steps_is_one_line_and_exit_130(tmp_path):
+    """SIGINT (Ctrl-C) while the run steps: one line, exit 130, no output file."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc",
+         "--set", "n_per_length=2000", "--set", "t_end=20", "--set", "numerics.dt=2e-5",
+         "--set", "output_times=[20]"],
+        cwd=tmp_path, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    seen = []
+    for line in proc.stderr:  # the progress lines: the steps are under way
+        seen.append(line)
+        if " step " in line:
+            break
+    assert proc.poll() is None, seen
+    code, err = interrupted(proc)
+    table_row("Ctrl-C during a run", code, err)
+    lines = err.strip().splitlines()
+    assert code == 130, err
+    assert len(lines) == 1 and "interrupted (Ctrl-C)" in lines[0], err
+    assert "Traceback" not in err
+    assert [p for p in files(tmp_path) if not p.endswith(".lock")] == []
+
+
+def test_ctrl_c_during_the_write_leaves_nothing(tmp_path):
+    """SIGINT between the temporary file's write and its rename (the `pause` hook of
+    tests/hooks): the temporary file is removed, no a.nc."""
+    from helpers.workflow import wait_for_mark
+
+    mark = tmp_path / "written"
+    work = tmp_path / "work"
+    work.mkdir()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", "--quiet",
+         *SHORT],
+        cwd=work, stderr=subprocess.PIPE, text=True,
+        env={**os.environ, "SPHSHOCK_TEST_WRITE_HOOK": "pause",
+             "SPHSHOCK_TEST_WRITE_MARK": str(mark),
+             "PYTHONPATH": os.pathsep.join([str(HOOKS), os.environ.get("PYTHONPATH", "")])},
+    )  # fmt: skip
+    wait_for_mark(mark, proc)
+    code, err = interrupted(proc)
+    assert code == 130 and len(err.strip().splitlines()) == 1, err
+    assert files(work) == set(), files(work)
+
+
+# --- compare ------------------------------------------------------------------------------
+
+
+def test_compare_differ_has_its_own_exit_status(tmp_path):
+    from sphshock.cli_parser import EXIT_BAD_INPUT, EXIT_DIFFER, EXIT_INTERNAL
+
+    assert EXIT_DIFFER not in (0, EXIT_INTERNAL, EXIT_BAD_INPUT, 3)
+    for name, alpha in (("a.nc", 0.4), ("b.nc", 0.4), ("c.nc", 0.3)):
+        proc = sphshock(
+            "run", "zisis2013", "--out", name, "--quiet", *SHORT,
+            "--set", f"numerics.alpha_rho={alpha}", cwd=tmp_path,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+    same = sphshock("compare", "a.nc", "b.nc", cwd=tmp_path)
+    assert same.returncode == 0, same.stdout + same.stderr
+    differ = sphshock("compare", "a.nc", "c.nc", cwd=tmp_path)
+    table_row("`sphshock compare` of two runs that differ", differ.returncode, differ.stdout)
+    assert differ.returncode == EXIT_DIFFER, differ.stdout + differ.stderr
+    assert "differences" in differ.stdout
+    help_text = sphshock("--help", cwd=tmp_path).stdout
+    assert f"{EXIT_DIFFER}    compare: the files differ" in help_text
