@@ -10,12 +10,66 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import math
+import os
 import tempfile
 from pathlib import Path
 
 
 class InputError(ValueError):
     """A file or value given to a command that it cannot use, with the fix."""
+
+
+class RunTooLarge(InputError):
+    """A run, a reference or a study whose arrays would not fit in the memory the machine
+    has, or whose steps could not finish: refused before anything is allocated."""
+
+
+def format_bytes(n: float) -> str:
+    for unit in ("B", "kB", "MB", "GB", "TB"):
+        if abs(n) < 1000 or unit == "TB":
+            return f"{n:.3g} {unit}" if unit != "B" else f"{int(n)} B"
+        n /= 1000
+    raise AssertionError  # not reached
+
+
+def available_memory() -> tuple[int, str]:
+    """(bytes, where from): the memory a run can take now. Linux's MemAvailable (of
+    /proc/meminfo), else the physical memory (os.sysconf); under a cgroup limit (a SLURM
+    job, a container) the limit less what the group uses, if smaller."""
+    found, where = None, ""
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                found, where = int(line.split()[1]) * 1024, "MemAvailable of /proc/meminfo"
+    except (OSError, ValueError, IndexError):
+        pass
+    if found is None:
+        try:
+            found = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+            where = "physical memory"
+        except (OSError, ValueError):
+            return 1 << 62, "unknown"
+    cgroup = Path("/sys/fs/cgroup")
+    try:
+        limit = (cgroup / "memory.max").read_text().strip()
+        if limit != "max":
+            free = int(limit) - int((cgroup / "memory.current").read_text())
+            if free < found:
+                found, where = free, "the cgroup's memory.max less memory.current"
+    except (OSError, ValueError):
+        pass
+    return found, where
+
+
+def check_memory(need: int, what: str, lower: str) -> None:
+    """`RunTooLarge` (one line: `what` needs so much, the machine has so much, `lower`) if
+    `need` bytes exceed the memory available (`available_memory`)."""
+    have, where = available_memory()
+    if need > have:
+        raise RunTooLarge(
+            f"{what} needs {format_bytes(need)} of arrays, the machine has "
+            f"{format_bytes(have)} ({where}); {lower}"
+        )
 
 
 def check_output(path: Path, suffixes: tuple[str, ...], option: str = "--out") -> Path:

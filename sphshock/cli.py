@@ -160,10 +160,12 @@ def cmd_run(args) -> int:
     check_output(args.out, (".nc",))
     from .io import write_netcdf
     from .sph.effects import plan_effects
+    from .sph.memory import check_run
     from .sph.output import run_dataset
     from .sph.solver import run
 
     plan = plan_effects(scene)
+    check_run(scene, plan)  # a run that would not fit or not finish: refused, nothing allocated
     log.info(
         "sphshock: scene %s, %d particles per unit length, dt = %.4g, t_end = %g\neffects:\n%s",
         scene.name,
@@ -202,9 +204,11 @@ def cmd_plan(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     from .exact.solution import plateau_table
     from .sph.effects import plan_effects
+    from .sph.memory import check_run
     from .sph.solver import estimate_cost, output_schedule
 
     plan = plan_effects(scene)
+    memory = check_run(scene, plan)  # the calibration below runs the scene's arrays
     print(f"scene {scene.name}: {scene.description}", file=console.out())
     print("effects:", file=console.out())
     print(plan.summary(), file=console.out())
@@ -237,6 +241,7 @@ def cmd_plan(args) -> int:
         f"{cost['seconds']:.3g} s",
         file=console.out(),
     )
+    print(f"estimated memory: {memory.summary()}", file=console.out())
     return 0
 
 
@@ -303,8 +308,12 @@ def cmd_check(args) -> int:
     from .analysis.plateau_errors import compact_table, error_table, write_error_table
     from .figures.profiles import profile_figure
     from .io import write_netcdf
+    from .sph.memory import check_run
     from .sph.output import run_dataset
     from .sph.solver import output_schedule, run
+
+    for scene in scenes:
+        check_run(scene)
 
     for scene in scenes:
         result = run(scene, progress=console.say)

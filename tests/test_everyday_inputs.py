@@ -13,6 +13,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -217,3 +218,119 @@ def test_compare_differ_has_its_own_exit_status(tmp_path):
     assert "differences" in differ.stdout
     help_text = sphshock("--help", cwd=tmp_path).stdout
     assert f"{EXIT_DIFFER}    compare: the files differ" in help_text
+
+
+# --- runaway requests -----------------------------------------------------------------------
+
+RUNAWAY = [
+    "run", "zisis2013", "--set", "n_per_length=2000000000", "--set", "numerics.dt=null",
+    "--set", "numerics.cfl=0.1", "--out", "a.nc",
+]  # fmt: skip
+# runs the command as its only child and prints the child's peak resident memory (KiB)
+PEAK_OF_CHILD = (
+    "import resource, subprocess, sys\n"
+    "proc = subprocess.run([sys.executable, '-m', 'sphshock', *sys.argv[1:]])\n"
+    "sys.stderr.write(f'\\nPEAK {resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss} '\n"
+    "                 f'STATUS {proc.returncode}\\n')\n"
+)
+
+
+def peak_and_status(args, cwd) -> tuple[float, int, str]:
+    """(peak resident MB of `sphshock ARGS` run alone, its exit status, its stderr)."""
+    proc = subprocess.run(
+        [sys.executable, "-c", PEAK_OF_CHILD, *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    err, _, tail = proc.stderr.rpartition("\nPEAK ")
+    peak_kib, _, status = tail.strip().partition(" STATUS ")
+    return int(peak_kib) / 1024, int(status), err
+
+
+def test_a_runaway_run_is_refused_before_any_allocation(tmp_path):
+    """The issue's request (2.2e9 particles: terabytes) is one line naming what it needs,
+    what the machine has and the setting to lower, exit 2, nothing written; the command's
+    peak memory stays below 500 MB (measured: ru_maxrss of its process alone)."""
+    peak_mb, code, err = peak_and_status(RUNAWAY, tmp_path)
+    table_row("runaway `n_per_length=2000000000`, `cfl=0.1`", code, err)
+    lines = err.strip().splitlines()
+    assert code == 2, err
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    for words in ("needs", "TB", "the machine has", "n_per_length"):
+        assert words in lines[0], lines[0]
+    assert peak_mb < 500, peak_mb
+    assert files(tmp_path) == set()
+
+
+def test_a_step_count_that_cannot_finish_is_refused(tmp_path):
+    code, err = _main(["run", "zisis2013", "--out", "a.nc", "--set", "numerics.dt=1e-9"], tmp_path)
+    table_row("`numerics.dt=1e-9` (3.5e8 steps)", code, err)
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert "3.5e+08 steps" in lines[0] and "numerics.dt" in lines[0], lines[0]
+    assert files(tmp_path) == set()
+
+
+def _main(argv, where) -> tuple[int, str]:
+    """`sphshock ARGV` in its own process in `where`: (exit status, stderr)."""
+    proc = sphshock(*argv, cwd=where)
+    return proc.returncode, proc.stderr
+
+
+def test_a_runaway_study_and_reference_are_refused(tmp_path):
+    (tmp_path / "big.yaml").write_text(
+        "grids:\n  - name: big\n    layout: [sandwich]\n    Ca_ratio: [0.25]\n"
+        "    alpha_rho: [0.4]\n    n_per_length: [100, 2000000000]\n"
+    )
+    code, err = _main(["cases", str(ROOT / "config" / "config.yaml"), "big.yaml"], tmp_path)
+    table_row("a study whose largest case is 2.2e9 particles", code, err)
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert "largest case" in lines[0] and "n_per_length 2000000000" in lines[0], lines[0]
+
+    from sphshock.checks import RunTooLarge
+    from sphshock.exact.godunov import reference_profiles
+
+    start = time.process_time()
+    for cells in (2_000_000_000, 20_000_000):  # memory; then time (3.5e14 face solutions)
+        with pytest.raises(RunTooLarge, match="--reference-cells"):
+            reference_profiles("zisis2013", [0.35], n_cells=cells)
+    assert time.process_time() - start < 5  # refused, not run
+
+
+def test_plan_prints_the_memory_beside_the_time(tmp_path):
+    proc = sphshock("plan", "zisis2013", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    cost = next(i for i, line in enumerate(lines) if line.startswith("estimated cost:"))
+    assert lines[cost + 1].startswith("estimated memory: ") and "pairs" in lines[cost + 1]
+
+
+SCENES_OF_EVERY_SCHEME = [
+    ("zisis2013", []),
+    ("zisis2013", ["numerics.scheme=riemann", "numerics.dt=null", "numerics.cfl=0.1"]),
+    ("water-gas", []),
+    ("bilayer", ["numerics.tension=total_lagrangian", "numerics.scheme=riemann",
+                 "numerics.dt=null", "numerics.cfl=0.1"]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("name, overrides", SCENES_OF_EVERY_SCHEME, ids=lambda v: str(v))
+def test_the_estimate_holds_the_arrays_a_run_allocates(name, overrides):
+    """The estimate counted from the named groups is at least the bytes of the arrays the
+    run allocated (`run_array_mb`, measured from its RunState), and not twice them."""
+    from sphshock.scene import load_scene
+    from sphshock.sph.memory import run_estimate
+    from sphshock.sph.solver import run
+
+    scene = load_scene(name, overrides + ["t_end=0.02", "output_times=[0.01]"])
+    result = run(scene, progress=False)
+    assert result.completed, result.failure
+    estimate = run_estimate(scene).bytes
+    assert result.run_array_bytes > 0
+    assert result.run_array_bytes <= estimate < 2 * result.run_array_bytes, (
+        result.run_array_bytes,
+        run_estimate(scene).bytes_by_part,
+    )

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from sphshock.checks import RunTooLarge, check_memory
 from sphshock.scene import Scene
 
 from .base import (
@@ -241,6 +242,42 @@ def default_reference_cells(scene: Scene, t_max: float) -> int:
     return int(min(DEFAULT_REFERENCE_CELLS, max(2000, n)))
 
 
+# arrays per cell of a reference run: the cells' columns (`_reference_cells`) and the
+# kernel's own, then per output time rho, u, p, x_left, x_right and the open faces
+REFERENCE_ARRAYS_PER_CELL = 24
+REFERENCE_ARRAYS_PER_CELL_AND_TIME = 6
+# more face solutions than this cannot finish (16 000 cells of zisis2013 to t = 0.35, about
+# 2e8 of them, take a few seconds: 1e13 are a few days)
+MAX_FACE_SOLUTIONS = 1e13
+
+
+def reference_bytes(n_cells: int, n_times: int) -> int:
+    """The bytes of the arrays of a reference with `n_cells` and its half-cells run."""
+    per_cell = REFERENCE_ARRAYS_PER_CELL + REFERENCE_ARRAYS_PER_CELL_AND_TIME * n_times
+    return int(8 * 1.5 * n_cells * per_cell)
+
+
+def check_reference(scene: Scene, n_cells: int, times, cfl: float = 0.9) -> None:
+    """`RunTooLarge` (one line, exit status 2) for a Godunov reference whose arrays would
+    not fit in memory or whose face solutions (about N^2 c_max t / (cfl L) to the last of
+    `times`) could not finish."""
+    check_memory(
+        reference_bytes(n_cells, len(times)),
+        f"scene {scene.name!r}: a Godunov reference of {n_cells} cells",
+        "lower --reference-cells (summary.reference_cells of the config)",
+    )
+    length = sum(layer.x[1] - layer.x[0] for layer in scene.layers)
+    c_max = max(1.0 / math.sqrt(m.Ca) for m in scene.materials.values())
+    # steps c_max t N / (cfl L), each of N face solutions, for the run and its half
+    work = 1.25 * c_max * max(times) * n_cells**2 / (cfl * length)
+    if work > MAX_FACE_SOLUTIONS:
+        raise RunTooLarge(
+            f"scene {scene.name!r}: a Godunov reference of {n_cells} cells takes about "
+            f"{work:.3g} face solutions, more than could finish ({MAX_FACE_SOLUTIONS:.0e}); "
+            "lower --reference-cells (summary.reference_cells of the config)"
+        )
+
+
 def reference_profiles(
     scene: Scene | str,
     times: Sequence[float],
@@ -268,6 +305,7 @@ def reference_profiles(
     key += (convergence, min_density_fraction)
     if key in _REFERENCE_CACHE:
         return _REFERENCE_CACHE[key]
+    check_reference(scene, n_cells, times, cfl)
     counts = _layer_counts(scene, n_cells // 2)
     fine = _run_reference(scene, times, [2 * n for n in counts], cfl, min_density_fraction)
     if convergence:

@@ -31,8 +31,9 @@ import numpy as np
 from numba import njit
 
 from sphshock import numba_cache
+from sphshock.checks import check_memory
 from sphshock.exact.base import RealMaterialError
-from sphshock.thermo.eos import eos_state
+from sphshock.thermo.eos import N_PARAMS, eos_state
 
 numba_cache.install()
 
@@ -195,6 +196,13 @@ def _cell_arrays(scene, per_length: int):
 def real_reference(scene, times, per_length: int = 400, cfl: float = 0.4) -> RealReference:
     """The reference at `times` (increasing, > 0) with `per_length` cells per unit length."""
     times = np.asarray(sorted(times), float)
+    cells = sum(max(1, round((lay.x[1] - lay.x[0]) * per_length)) for lay in scene.layers)
+    # the cells' columns (with their EoS rows) and the kernel's, then 5 arrays per time
+    check_memory(
+        8 * cells * (16 + N_PARAMS + 5 * times.size),
+        f"scene {scene.name!r}: a real Godunov reference of {cells} cells",
+        "lower its cells per unit length",
+    )
     mass, V, u, E, kind, q, slope, x_face = _cell_arrays(scene, per_length)
     out = np.empty((times.size, 5, mass.size))
     steps = godunov_real_run(mass, V, u, E, kind, q, slope, x_face, times, cfl, out)

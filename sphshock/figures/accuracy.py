@@ -22,7 +22,7 @@ MEASURE_TITLES = {
 
 COST_LABELS = {
     "wall_seconds": "solver wall time of the run (s, one core)",
-    "cpu_seconds": "solver CPU time of the run (s)",
+    "cpu_seconds": "solver CPU time of the run's own thread (s)",
     "job_wall_seconds": "wall time of the whole job (s, start-up included)",
 }
 
@@ -167,7 +167,7 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
     fit_min = ds.attrs.get("fit_min_n_per_length", 0)
     panels = (
         ("wall_seconds", "solver time loop, wall time"),
-        ("cpu_seconds", "solver time loop, CPU time"),
+        ("cpu_seconds", "solver time loop, CPU time of the run's own thread"),
         ("job_wall_seconds", "whole job, start-up included (Snakemake benchmark)"),
     )
     for ax, (name, title) in zip(axes.flat, panels):
@@ -210,7 +210,10 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
                 ms=4,
                 label=f"{scene}, alpha_rho {alpha:g}",
             )
-    right.set_title("throughput of the solver: particle-steps per CPU second", fontsize=10)
+    right.set_title(
+        "throughput of the solver: particle-steps per CPU second of the run's thread",
+        fontsize=10,
+    )
     right.set_ylabel("million particle-steps per CPU second")
     right.set_ylim(bottom=0)
     for ax in axes.flat:

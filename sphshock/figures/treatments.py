@@ -90,7 +90,7 @@ def work_precision_figure(
                     )
             ax.grid(True, which="both", alpha=0.25)
             plain_log_axes(ax)
-            ax.set_xlabel("CPU time of the run (s)")
+            ax.set_xlabel("CPU time of the run's own thread (s)")
             if col == 0:
                 ax.set_ylabel(f"{MEASURES[name][2]} ({ND})", fontsize=9)
             if row == 0:

@@ -293,6 +293,7 @@ def run_attributes(result: RunResult) -> dict:
         "cpu_seconds": result.cpu_seconds,
         "compile_seconds": result.compile_seconds,
         "peak_rss_mb": result.peak_rss_mb,
+        "run_array_mb": result.run_array_bytes / 2**20,
         "particle_steps_per_second": result.particle_steps_per_second,
         "ns_per_particle_step": (
             1e9 / result.particle_steps_per_second if result.particle_steps_per_second else 0.0

@@ -23,6 +23,7 @@ from . import kernels
 from .effects import EffectsPlan, plan_effects
 from .guard import conservation_failure, diagnostics, state_failure, step_failure
 from .kernels import state as ks
+from .memory import check_run, run_array_bytes
 from .resolution import same_properties, under_resolved
 from .run_state import RunState
 from .schemes import initial_energy, scheme_for
@@ -107,9 +108,15 @@ class RunResult:
     history: list = field(default_factory=list)  # Diagnostics every few steps
     steps: int = 0
     wall_seconds: float = 0.0
+    # the CPU time of the thread that ran the time loop (time.thread_time): the run's own,
+    # also when jobs run as threads of one Snakemake process
     cpu_seconds: float = 0.0
     compile_seconds: float = 0.0
+    # the peak resident memory of the whole process at the run's end (ru_maxrss): with
+    # in-process jobs, that of every job so far, not this run's
     peak_rss_mb: float = 0.0
+    # the bytes of the arrays of this run (`memory.run_array_bytes`): its own memory
+    run_array_bytes: int = 0
     dt_history: np.ndarray = field(default_factory=lambda: np.empty(0))  # every step's dt
     failure: dict | None = None  # None when the run completed
     # the first state with a layer too thin for the kernels beside it (sph.resolution), if any:
@@ -187,6 +194,7 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     longer than a few seconds); pass `False` to silence it.
     """
     plan = plan or plan_effects(scene)
+    check_run(scene, plan)  # RunTooLarge before anything is allocated
     particles = make_particles(scene)
     scheme = scheme_for(scene.numerics, plan)
     state = RunState(particles, scene, scheme)
@@ -195,7 +203,7 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     report = _progress_printer(progress)
 
     result.compile_seconds = warm_up(scheme)
-    wall0, cpu0 = time.perf_counter(), time.process_time()
+    wall0, cpu0 = time.perf_counter(), time.thread_time()
     t, step = 0.0, 0
     schedule = output_schedule(scene)
     cfl = scene.numerics.adaptive_cfl
@@ -256,8 +264,11 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     result.dt_history = np.concatenate(state.dt_log) if state.dt_log else np.empty(0)
     result.steps = step
     result.wall_seconds = time.perf_counter() - wall0
-    result.cpu_seconds = time.process_time() - cpu0
+    result.cpu_seconds = time.thread_time() - cpu0
     result.peak_rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    result.run_array_bytes = run_array_bytes(
+        state, result.states, result.dt_history, particles=particles
+    )
     return result
 
 
@@ -290,6 +301,7 @@ def estimate_cost(scene: Scene, plan: EffectsPlan, calibration_steps: int = 30) 
     this plan's kernel (after compiling or loading it), so it reflects this
     machine, this resolution and these effects.
     """
+    check_run(scene, plan, "calibration")
     particles = make_particles(scene)
     scheme = scheme_for(scene.numerics, plan)
     warm_up(scheme)

@@ -80,6 +80,7 @@ COST_VARIABLES = {
         "job_cpu_seconds",
         "job_max_rss_mb",
         "peak_rss_mb",
+        "run_array_mb",
         "particle_steps_per_second",
         "n_steps",
         "n_particles",

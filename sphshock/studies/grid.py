@@ -49,6 +49,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import ClassVar
 
+from sphshock.checks import RunTooLarge
 from sphshock.scene import (
     MASS_FLUX_FORMS,
     SCHEMES,
@@ -57,6 +58,7 @@ from sphshock.scene import (
     builtin_names,
     scene_from_dict,
 )
+from sphshock.sph.memory import check_run, run_estimate
 
 from .base import (  # noqa: F401 (the helpers of every study, also reached from here)
     CasePaths,
@@ -399,6 +401,7 @@ class Study(StudyBase):
         any job starts. Off-lattice layer edges are errors here, not warnings."""
         problems = []
         seen = set()
+        largest = None  # (bytes, case, scene): the case with the most particles
         for case in self.cases:
             if (case.layout, case.n_per_length) in seen:
                 continue
@@ -408,6 +411,9 @@ class Study(StudyBase):
             except SceneError as err:
                 problems.append(f"layouts.{case.layout} at n_per_length {case.n_per_length}: {err}")
                 continue
+            need = run_estimate(scene).bytes
+            if largest is None or need > largest[0]:
+                largest = (need, case, scene)
             if not any(layer.material == INNER for layer in scene.layers):
                 problems.append(
                     f"layouts.{case.layout}: no layer of material {INNER!r} (the inner "
@@ -419,6 +425,15 @@ class Study(StudyBase):
                 )
         if problems:
             raise StudyError("; ".join(problems))
+        if largest is not None:  # each job's arrays fit in this machine's memory
+            _, case, scene = largest
+            try:
+                check_run(scene)
+            except RunTooLarge as err:
+                raise RunTooLarge(
+                    f"the study's largest case (layout {case.layout}, n_per_length "
+                    f"{case.n_per_length}) of the grids: {err}"
+                ) from None
 
     # --- cost estimates for the scheduler --------------------------------------------------
     def runtime_minutes(self, case: Case) -> int:

@@ -44,6 +44,7 @@ from sphshock.analysis.plateau_errors import run_scene
 from sphshock.exact.impedance import impact_chain
 from sphshock.scene import SceneError, scene_from_dict
 from sphshock.scene.quantities import unit_system
+from sphshock.sph.memory import check_run
 from sphshock.thermo.materials import load_materials
 
 from .base import (
@@ -180,6 +181,7 @@ class ImpactStudy(StudyBase):
                     problems.append("impact.scene: a scene with units (e.g. plate-impact)")
                     break
                 impact_setup(scene)
+                check_run(scene)  # its arrays fit in this machine's memory (RunTooLarge)
             except (SceneError, ValueError) as err:
                 problems.append(f"impact case {case.stem}: {err}")
         if problems:

@@ -9,7 +9,7 @@ case: the axes and the paths of its run, benchmark and log; see
 - the run's diagnostics: the largest relative momentum change and energy change;
 - the Snakemake benchmark of its job: wall time, CPU time and memory of the whole
   job (start-up included; memory is sampled every 0.5 s, so short jobs under-report
-  it: the run's own `peak_rss_mb` is the better number);
+  it: the run's own `run_array_mb` is the better number);
 - the error table of `sphshock.analysis.plateau_errors.error_table(ds, margin_h)` (plateau errors,
   interface oscillations, shock positions, L1 errors, keyed by output time and
   plateau), whatever numeric variables it has.
@@ -58,6 +58,7 @@ RUN_ATTRIBUTES = (
     "cpu_seconds",
     "compile_seconds",
     "peak_rss_mb",
+    "run_array_mb",
     "particle_steps_per_second",
     "n_particles",
     "n_steps",
@@ -405,10 +406,13 @@ def summary_differences(a: xr.Dataset, b: xr.Dataset) -> tuple[list[str], list[s
     dimensions, variables, coordinates and every non-cost variable, numbers bit for bit
     (NaN where NaN). Returns (differences, the variables compared)."""
     problems = []
-    if set(a.data_vars) != set(b.data_vars):
+    # a cost variable that only one holds (a cost measured since) is no difference in results
+    results_a = {n for n in a.data_vars if not COST_PATTERN.search(n)}
+    results_b = {n for n in b.data_vars if not COST_PATTERN.search(n)}
+    if results_a != results_b:
         problems.append(
-            f"variables: only in the first {sorted(set(a.data_vars) - set(b.data_vars))}"
-            f", only in the second {sorted(set(b.data_vars) - set(a.data_vars))}"
+            f"variables: only in the first {sorted(results_a - results_b)}"
+            f", only in the second {sorted(results_b - results_a)}"
         )
     if dict(a.sizes) != dict(b.sizes):
         problems.append(f"dimensions: {dict(a.sizes)} against {dict(b.sizes)}")

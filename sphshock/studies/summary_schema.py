@@ -48,9 +48,21 @@ CASE_VARIABLES = {
         "1",
     ),
     "wall_seconds": ("solver wall time of the time loop (no start-up, no compilation)", "s"),
-    "cpu_seconds": ("solver CPU time of the time loop", "s"),
+    "cpu_seconds": (
+        "CPU time of the run's own thread in the solver's time loop (time.thread_time)",
+        "s",
+    ),
     "compile_seconds": ("time spent compiling or loading the Numba kernels", "s"),
-    "peak_rss_mb": ("peak resident memory of the run's process, from the run (MiB)", MIB),
+    "peak_rss_mb": (
+        "peak resident memory of the whole process the run ran in, at its end (per process: "
+        "with in-process Snakemake jobs, every job's so far; MiB)",
+        MIB,
+    ),
+    "run_array_mb": (
+        "memory of the arrays of this run: its particles' state, the pair buffers at their "
+        "largest, the stored outputs and the step log (sphshock.sph.memory; MiB)",
+        MIB,
+    ),
     "particle_steps_per_second": ("particles times steps per second of solver wall time", "s-1"),
     "n_particles": ("number of particles", "1"),
     "n_steps": ("number of time steps taken", "1"),
