@@ -275,7 +275,7 @@ def test_a_step_count_that_cannot_finish_is_refused(tmp_path):
 
 def _main(argv, where) -> tuple[int, str]:
     """`sphshock ARGV` in its own process in `where`: (exit status, stderr)."""
-    proc = sphshock(*argv, cwd=where)
+    proc = sphshock(*argv, cwd=where, timeout=60)  # a refusal takes seconds
     return proc.returncode, proc.stderr
 
 
@@ -319,8 +319,10 @@ SCENES_OF_EVERY_SCHEME = [
 
 @pytest.mark.parametrize("name, overrides", SCENES_OF_EVERY_SCHEME, ids=lambda v: str(v))
 def test_the_estimate_holds_the_arrays_a_run_allocates(name, overrides):
-    """The estimate counted from the named groups is at least the bytes of the arrays the
-    run allocated (`run_array_mb`, measured from its RunState), and not twice them."""
+    """The estimate counted from the named groups holds the bytes of the arrays the run
+    allocated (`run_array_mb`, measured from its RunState): the arrays held at the end
+    within 25 % above them (the bodies' fixed pairs are estimated), and the estimate with
+    the copies made for the output above them."""
     from sphshock.scene import load_scene
     from sphshock.sph.memory import run_estimate
     from sphshock.sph.solver import run
@@ -328,9 +330,45 @@ def test_the_estimate_holds_the_arrays_a_run_allocates(name, overrides):
     scene = load_scene(name, overrides + ["t_end=0.02", "output_times=[0.01]"])
     result = run(scene, progress=False)
     assert result.completed, result.failure
-    estimate = run_estimate(scene).bytes
-    assert result.run_array_bytes > 0
-    assert result.run_array_bytes <= estimate < 2 * result.run_array_bytes, (
-        result.run_array_bytes,
-        run_estimate(scene).bytes_by_part,
+    estimate = run_estimate(scene)
+    measured = result.run_array_bytes
+    assert measured <= estimate.held_bytes <= 1.25 * measured, (
+        measured,
+        estimate.bytes_by_part,
     )
+    assert estimate.bytes > estimate.held_bytes
+
+
+# --- costs that are the run's own -----------------------------------------------------------
+
+COST_RUN = ["n_per_length=3200", "t_end=0.2", "output_times=[0.2]"]
+
+
+def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
+    """Two runs at once in threads of one process (as Snakemake's in-process jobs) each
+    report about the CPU time of the same run made alone, and the solo run's CPU/wall is
+    near 1: the thread's CPU time, not the process's (which would count both runs)."""
+    import threading
+
+    from sphshock.scene import load_scene
+    from sphshock.sph.solver import run
+
+    scene = load_scene("zisis2013", COST_RUN)
+    run(scene, progress=False)  # compiled or loaded
+    solo = run(scene, progress=False)
+    assert 0.8 < solo.cpu_seconds / solo.wall_seconds <= 1.05, solo
+    results = [None, None]
+
+    def job(k):
+        results[k] = run(scene, progress=False)
+
+    threads = [threading.Thread(target=job, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        ratio = r.cpu_seconds / solo.cpu_seconds
+        print(f"solo {solo.cpu_seconds:.3f} s, in a 2-job process {r.cpu_seconds:.3f} s")
+        assert 0.75 < ratio < 1.25, (r.cpu_seconds, solo.cpu_seconds, r.wall_seconds)
+        assert r.run_array_bytes == solo.run_array_bytes > 0

@@ -53,6 +53,13 @@ class RunEstimate:
     def bytes(self) -> int:
         return sum(self.bytes_by_part.values())
 
+    @property
+    def held_bytes(self) -> int:
+        """The bytes of the run's own arrays at its end (what `run_array_bytes` measures):
+        without the Dataset made of the outputs and the step log's concatenation."""
+        copies = (self.bytes_by_part["outputs"] + self.bytes_by_part["step log"]) // 2
+        return self.bytes - copies
+
     def summary(self) -> str:
         parts = ", ".join(f"{k} {format_bytes(v)}" for k, v in self.bytes_by_part.items())
         return f"{format_bytes(self.bytes)} ({parts})"
