@@ -7,7 +7,8 @@ simulations, a figure edit only the figures. The files are found by reading impo
 inside the verb's handler ``cmd_<verb>`` (and the CLI's functions it names), then
 everything those import, transitively,
 with the ``__init__.py`` of every package on the way. The files are those of the
-package this module belongs to, i.e. the installed copy that the jobs run.
+package this module belongs to, i.e. the installed copy that the jobs run; files an install
+generates (`GENERATED`: setuptools-scm's ``_version.py``) are not code and stay out.
 
 Nothing here imports the rest of the package: the workflow reads it cheaply.
 """
@@ -22,6 +23,10 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).resolve().parent
 PACKAGE = PACKAGE_DIR.name
 CLI_MODULE = f"{PACKAGE}.cli"
+# Files that an install writes, not code: setuptools-scm writes the version (with the
+# commit) into _version.py at every install (pyproject.toml: tool.setuptools_scm), so a
+# reinstall after a docs-only pull would change the digests and rerun every job.
+GENERATED = frozenset({"_version.py"})
 
 
 def module_file(name: str) -> Path | None:
@@ -129,6 +134,7 @@ def verb_files(verb: str) -> tuple[Path, ...]:
     modules = {CLI_MODULE, f"{PACKAGE}.__main__"}
     modules |= imported_modules(CLI_MODULE, handler_nodes(verb))
     files = {module_file(m) for m in closure(modules, leaves=(CLI_MODULE,))}
+    files = {f for f in files if str(f.relative_to(PACKAGE_DIR)) not in GENERATED}
     return tuple(sorted(files | {d for f in files for d in data_files(f)}))
 
 

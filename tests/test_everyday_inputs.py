@@ -372,3 +372,48 @@ def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
         print(f"solo {solo.cpu_seconds:.3f} s, in a 2-job process {r.cpu_seconds:.3f} s")
         assert 0.75 < ratio < 1.25, (r.cpu_seconds, solo.cpu_seconds, r.wall_seconds)
         assert r.run_array_bytes == solo.run_array_bytes > 0
+
+
+# --- reinstalls -----------------------------------------------------------------------------
+
+
+def _digests(package_parent: Path) -> dict:
+    """The rerun digests of the verbs, as the package copy under `package_parent` gives them
+    (in a process of its own: `code_digest` is cached per process)."""
+    code = (
+        "import json; from sphshock.sources import code_digest; "
+        "print(json.dumps({v: code_digest(v) for v in ('run', 'summarize', 'figure')}))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=package_parent,  # python -c puts its directory first on sys.path
+        env={**os.environ, "PYTHONPATH": str(package_parent)},
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 0, proc.stderr
+    import json
+
+    return json.loads(proc.stdout)
+
+
+def test_a_reinstall_that_changes_no_code_reruns_nothing(tmp_path):
+    """A reinstall at a new commit rewrites sphshock/_version.py (setuptools-scm): the
+    digests of the workflow's rules stay; a change to a module changes them."""
+    import shutil
+
+    copy = tmp_path / "sphshock"
+    shutil.copytree(ROOT / "sphshock", copy, ignore=shutil.ignore_patterns("__pycache__"))
+    (copy / "_version.py").write_text('__version__ = version = "0.2.1.dev5+g2efd7d4"\n')
+    before = _digests(tmp_path)
+    (copy / "_version.py").write_text('__version__ = version = "0.2.1.dev6+gabcdef0"\n')
+    assert _digests(tmp_path) == before
+    # and not blind: a change to a module changes the digests of the verbs that run it
+    figure = copy / "figures" / "summary.py"
+    figure.write_text(figure.read_text() + "\n# a change of code\n")
+    after = _digests(tmp_path)
+    assert after["figure"] != before["figure"] and after["run"] == before["run"]
+    solver = copy / "sph" / "solver.py"
+    solver.write_text(solver.read_text() + "\n# a change of code\n")
+    assert _digests(tmp_path)["run"] != before["run"]
