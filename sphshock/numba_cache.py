@@ -20,21 +20,47 @@ what the other compiled and loads it. Every save holds a lock beside the index t
 `digest_cache_dir` names a cache directory after the sources of kernels and of the
 functions of other modules they call, which Numba's cache does not check. Nothing here
 imports the rest of the package.
+
+The locks replace two private methods of Numba (`IndexDataCacheFile.save`,
+`Dispatcher.compile`, and read `Dispatcher._cache._cache_path`): they are installed only on
+the Numba versions they were tested with (`TESTED`, the half-open range [0.59, 0.69)) and
+only where those internals are there. On any other Numba, `install()` patches nothing and
+gives this process a cache directory of its own instead (`PRIVATE_PREFIX`, removed at
+exit): no process can load what another is writing, at the cost of compiling the kernels
+once in every process. `MODE` says which was done.
 """
 
 from __future__ import annotations
 
+import atexit
 import fcntl
 import hashlib
+import logging
 import os
+import shutil
+import tempfile
 import threading
 from contextlib import contextmanager
 from pathlib import Path
 
-from numba.core import caching, config, dispatcher
-from numba.core.compiler_lock import global_compiler_lock
+import numba
+from numba.core import config
 
+# The Numba versions whose internals the locks were tested with: [first, end).
+TESTED = ((0, 59), (0, 69))
+PRIVATE_PREFIX = "sphshock-numba-"
+MODE = None  # after install(): "locked" or "private cache"
 _COMPILING = threading.local()  # this thread already holds the compile lock
+log = logging.getLogger("sphshock.numba_cache")
+
+
+def tested(version: str) -> bool:
+    """Whether Numba `version` ("0.68.1", "0.70.0rc1") lies in the range TESTED."""
+    try:
+        major_minor = tuple(int(part) for part in version.split(".")[:2])
+    except ValueError:
+        return False
+    return TESTED[0] <= major_minor < TESTED[1]
 
 
 @contextmanager
@@ -64,6 +90,8 @@ def _locked_compile(compile_):
             return compile_(self, sig)
         # Numba's lock first, always: a thread holding it never waits for the file lock
         # while another holds the file lock and waits for Numba's
+        from numba.core.compiler_lock import global_compiler_lock
+
         with global_compiler_lock, _file_lock(Path(cache_path) / "sphshock-compile.lock"):
             _COMPILING.held = True
             try:
@@ -75,15 +103,48 @@ def _locked_compile(compile_):
     return locked_compile
 
 
-def install() -> None:
-    """Lock Numba's compiles and cache saves across processes (once per process; the
-    Numba 0.59-0.68 internals)."""
-    index = caching.IndexDataCacheFile
+def _internals():
+    """Numba's classes whose private methods the locks replace, or None where they are not
+    as tested."""
+    try:
+        from numba.core import caching, dispatcher
+        from numba.core.compiler_lock import global_compiler_lock  # noqa: F401
+    except ImportError:
+        return None
+    index = getattr(caching, "IndexDataCacheFile", None)
+    jit = getattr(dispatcher, "Dispatcher", None)
+    if not (callable(getattr(index, "save", None)) and callable(getattr(jit, "compile", None))):
+        return None
+    return index, jit
+
+
+def install(version: str | None = None) -> str:
+    """Make Numba's cache safe for processes compiling at once (once per process): on a
+    TESTED Numba (`version`, default the installed one) lock its compiles and saves;
+    on any other, give this process a cache directory of its own. Returns `MODE`."""
+    global MODE
+    if MODE is not None:
+        return MODE
+    internals = _internals() if tested(version or numba.__version__) else None
+    if internals is None:
+        private = tempfile.mkdtemp(prefix=f"{PRIVATE_PREFIX}{os.getpid()}-")
+        atexit.register(shutil.rmtree, private, ignore_errors=True)
+        config.CACHE_DIR = private  # read when each cached function is defined
+        MODE = "private cache"
+        log.debug(
+            "numba %s is not in the tested range %s: no cache locks; this process caches in %s",
+            version or numba.__version__,
+            TESTED,
+            private,
+        )
+        return MODE
+    index, jit = internals
     if not hasattr(index.save, "unlocked"):
         index.save = _locked_save(index.save)
-    jit = dispatcher.Dispatcher
     if not hasattr(jit.compile, "unlocked"):
         jit.compile = _locked_compile(jit.compile)
+    MODE = "locked"
+    return MODE
 
 
 def digest_cache_dir(name: str, files, base: Path) -> str:

@@ -90,3 +90,42 @@ def test_without_the_lock_the_race_is_real(tmp_path):
     1 cache hit). Shows that the test above reaches the race rather than passing by timing."""
     load = _race(tmp_path, "unlocked")
     assert load.returncode != 0 or load.stdout.split() != ["1.5", "7", "2"], load.stdout
+
+
+GUARDED = textwrap.dedent(
+    """
+    import sys
+    from pathlib import Path
+    from numba.core import config, dispatcher
+    from sphshock import numba_cache
+    mode = numba_cache.install(version=sys.argv[1])
+    sys.path.insert(0, sys.argv[2])
+    import cachedmod
+    assert cachedmod.kind(2.0) == 1.5
+    patched = hasattr(dispatcher.Dispatcher.compile, "unlocked")
+    print(mode, patched, Path(config.CACHE_DIR).name.startswith(numba_cache.PRIVATE_PREFIX))
+    """
+)
+
+
+def test_the_patch_is_installed_only_on_a_tested_numba(tmp_path):
+    """On the Numba versions of TESTED the locks replace Numba's private methods; on any
+    other (a newer release whose internals may have changed) nothing is patched and the
+    process caches in a directory of its own, removed at exit."""
+    from sphshock.numba_cache import tested
+
+    assert tested("0.68.1") and tested("0.59.0") and not tested("0.69.0")
+    assert not tested("1.0.0") and not tested("0.58.1") and not tested("dev")
+    (tmp_path / "cachedmod.py").write_text(MODULE)
+    seen = {}
+    for version in ("0.68.1", "0.70.0"):
+        proc = subprocess.run(
+            [sys.executable, "-c", GUARDED, version, str(tmp_path)],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert proc.returncode == 0, proc.stderr
+        seen[version] = proc.stdout.split()
+    assert seen["0.68.1"] == ["locked", "True", "False"]
+    assert seen["0.70.0"] == ["private", "cache", "False", "True"]
