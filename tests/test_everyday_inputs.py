@@ -113,6 +113,9 @@ def test_scene_file_with_exponent_loads(tmp_path):
     (tmp_path / "s.yaml").write_text(text.replace("u: 1.0", "u: 1e-1"))
     scene = load_scene(tmp_path / "s.yaml")
     assert scene.layers[0].u == pytest.approx(0.1)
+    proc = sphshock("run", "s.yaml", "--out", "a.nc", "--quiet", *SHORT, cwd=tmp_path)
+    table_row("a scene file with `u: 1e-1`", proc.returncode, proc.stderr)
+    assert proc.returncode == 0, proc.stderr
 
 
 def test_units_still_read_where_the_scene_has_units():
@@ -131,6 +134,9 @@ def test_config_with_exponent_loads(tmp_path):
     assert "  cfl: 0.1 " in text
     (tmp_path / "c.yaml").write_text(text.replace("  cfl: 0.1 ", "  cfl: 5e-2 ", 1))
     assert load_config(tmp_path / "c.yaml")["time_step"]["cfl"] == 0.05
+    proc = sphshock("cases", "c.yaml", cwd=tmp_path)
+    table_row("a config with `cfl: 5e-2` (`sphshock cases`)", proc.returncode, proc.stderr)
+    assert proc.returncode == 0, proc.stderr
     # as Snakemake reads it (YAML 1.1: the text "5e-2"), then the workflow validates it
     snakemake_read = yaml.safe_load((tmp_path / "c.yaml").read_text())
     assert snakemake_read["time_step"]["cfl"] == "5e-2"
@@ -140,6 +146,15 @@ def test_config_with_exponent_loads(tmp_path):
 # --- Ctrl-C -------------------------------------------------------------------------------
 
 HOOKS = Path(__file__).resolve().parent / "hooks"
+# the benchmark at n = 4000 (cfl 0.1): stable, about 20 s, its first progress line at 5 s
+CTRL_C_RUN = [
+    "--set",
+    "n_per_length=4000",
+    "--set",
+    "numerics.dt=null",
+    "--set",
+    "numerics.cfl=0.1",
+]
 
 
 def interrupted(proc: subprocess.Popen) -> tuple[int, str]:
@@ -155,9 +170,7 @@ def interrupted(proc: subprocess.Popen) -> tuple[int, str]:
 def test_ctrl_c_during_the_steps_is_one_line_and_exit_130(tmp_path):
     """SIGINT (Ctrl-C) while the run steps: one line, exit 130, no output file."""
     proc = subprocess.Popen(
-        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc",
-         "--set", "n_per_length=2000", "--set", "t_end=20", "--set", "numerics.dt=2e-5",
-         "--set", "output_times=[20]"],
+        [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", *CTRL_C_RUN],
         cwd=tmp_path, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     seen = []
