@@ -359,8 +359,9 @@ COST_RUN = ["n_per_length=3200", "t_end=0.2", "output_times=[0.2]"]
 
 def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
     """Two runs at once in threads of one process (as Snakemake's in-process jobs) each
-    report about the CPU time of the same run made alone, and the solo run's CPU/wall is
-    near 1: the thread's CPU time, not the process's (which would count both runs)."""
+    report about the CPU time of the same run made alone (within 25 %; 1 % here), and no
+    more CPU than wall time: the thread's CPU time, not the process's (which counts both
+    runs: 2x)."""
     import threading
 
     from sphshock.scene import load_scene
@@ -369,7 +370,10 @@ def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
     scene = load_scene("zisis2013", COST_RUN)
     run(scene, progress=False)  # compiled or loaded
     solo = run(scene, progress=False)
-    assert 0.8 < solo.cpu_seconds / solo.wall_seconds <= 1.05, solo
+    # a thread's CPU time never exceeds its wall time (the process's did: 1.72 in the
+    # median of the issue's sweep); on an idle machine it is near 1 (0.99 here), on a
+    # loaded one lower, so only the upper side is asserted
+    assert solo.cpu_seconds <= 1.05 * solo.wall_seconds, (solo.cpu_seconds, solo.wall_seconds)
     results = [None, None]
 
     def job(k):
@@ -381,6 +385,7 @@ def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
     for t in threads:
         t.join()
     for r in results:
+        assert r.cpu_seconds <= 1.05 * r.wall_seconds
         ratio = r.cpu_seconds / solo.cpu_seconds
         print(f"solo {solo.cpu_seconds:.3f} s, in a 2-job process {r.cpu_seconds:.3f} s")
         assert 0.75 < ratio < 1.25, (r.cpu_seconds, solo.cpu_seconds, r.wall_seconds)
