@@ -371,7 +371,7 @@ def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
     run(scene, progress=False)  # compiled or loaded
     solo = run(scene, progress=False)
     # a thread's CPU time never exceeds its wall time (the process's did: 1.72 in the
-    # median of the sweep); on an idle machine it is near 1 (0.99 here), on a
+    # median of the sweep); on an idle machine it is near 1, on a
     # loaded one lower, so only the upper side is asserted
     assert solo.cpu_seconds <= 1.05 * solo.wall_seconds, (solo.cpu_seconds, solo.wall_seconds)
     results = [None, None]
