@@ -35,7 +35,14 @@ from .checks import (
     read_run,
     sole_writer,
 )
-from .cli_parser import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_UNSTABLE, build_parser
+from .cli_parser import (
+    EXIT_BAD_INPUT,
+    EXIT_DIFFER,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_UNSTABLE,
+    build_parser,
+)
 from .scene import builtin_scenes, load_scene
 
 log = logging.getLogger(__name__)  # "sphshock.cli", a child of console's "sphshock"
@@ -65,7 +72,19 @@ def main(argv: list[str] | None = None) -> int:
     command = console.set_command(list(sys.argv[1:] if argv is None else argv))
     try:
         with console.to_file(args.log), console.at_level(level):
-            return _dispatch(args)
+            try:
+                return _dispatch(args)
+            except KeyboardInterrupt:
+                # Ctrl-C: the writers under way have removed their temporary files (as for
+                # SIGTERM), so nothing half-written is left for a rerun to trust
+                if args.debug:
+                    raise
+                log.error(
+                    "sphshock %s: interrupted (Ctrl-C); nothing half-written was left, "
+                    "rerun the command to make its outputs",
+                    args.command,
+                )
+                return EXIT_INTERRUPTED
     finally:
         console.reset_command(command)
         if main_thread:
@@ -141,10 +160,12 @@ def cmd_run(args) -> int:
     check_output(args.out, (".nc",))
     from .io import write_netcdf
     from .sph.effects import plan_effects
+    from .sph.memory import check_run
     from .sph.output import run_dataset
     from .sph.solver import run
 
     plan = plan_effects(scene)
+    check_run(scene, plan)  # a run that would not fit or not finish: refused, nothing allocated
     log.info(
         "sphshock: scene %s, %d particles per unit length, dt = %.4g, t_end = %g\neffects:\n%s",
         scene.name,
@@ -183,9 +204,11 @@ def cmd_plan(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     from .exact.solution import plateau_table
     from .sph.effects import plan_effects
+    from .sph.memory import check_run
     from .sph.solver import estimate_cost, output_schedule
 
     plan = plan_effects(scene)
+    memory = check_run(scene, plan)  # the calibration below runs the scene's arrays
     print(f"scene {scene.name}: {scene.description}", file=console.out())
     print("effects:", file=console.out())
     print(plan.summary(), file=console.out())
@@ -218,6 +241,7 @@ def cmd_plan(args) -> int:
         f"{cost['seconds']:.3g} s",
         file=console.out(),
     )
+    print(f"estimated memory: {memory.summary()}", file=console.out())
     return 0
 
 
@@ -284,8 +308,12 @@ def cmd_check(args) -> int:
     from .analysis.plateau_errors import compact_table, error_table, write_error_table
     from .figures.profiles import profile_figure
     from .io import write_netcdf
+    from .sph.memory import check_run
     from .sph.output import run_dataset
     from .sph.solver import output_schedule, run
+
+    for scene in scenes:
+        check_run(scene)
 
     for scene in scenes:
         result = run(scene, progress=console.say)
@@ -406,7 +434,7 @@ def cmd_compare(args) -> int:
         f"{len(problems)} differences ({args.first} against {args.second})",
         file=console.out(),
     )
-    return 1 if problems else 0
+    return EXIT_DIFFER if problems else 0
 
 
 FIGURE_OPTIONS = {
