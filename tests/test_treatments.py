@@ -163,3 +163,18 @@ def test_treatments_study_reduces_a_summary_per_case(tmp_path):
     assert abs(head[0]["exact_rho"] - 1.6404) < 1e-3 and head[0]["rho_bias"] < 0
     with pytest.raises(st.StudyError, match="treatments.grids"):
         tr.treatments_study({**config, "treatments": {}})
+
+
+def test_headline_skips_a_plateau_the_margins_leave_empty(tmp_path):
+    """The treatments' headline on a run too coarse for its margins: a plateau with no
+    particle left inside margin_h smoothing lengths of its ends is skipped, not divided by
+    its zero weight (it raised ZeroDivisionError on a tiny grid)."""
+    from sphshock.io import write_netcdf
+    from sphshock.sph.output import run_dataset
+    from sphshock.studies.treatments import headline
+
+    result = cached_run("zisis2013", "n_per_length=50", "t_end=0.2", "output_times=[0.1]")
+    path = write_netcdf(run_dataset(result), tmp_path / "run.nc")
+    rows = headline(path, margins=(2.0, 40.0))
+    assert {row["margin_h"] for row in rows} == {2.0}  # 40 h leaves every plateau empty
+    assert all(row["n_particles"] > 0 for row in rows)

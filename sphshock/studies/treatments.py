@@ -165,9 +165,9 @@ def headline(run_path, margins=(4.0, 10.0)) -> list[dict]:
                 ("t=0.2 beta side of alpha|beta", later[np.isclose(later["x_left"], x_face)]),
             ]
         for label, part in rows:
-            if part.empty:
-                continue
             weights = part["n_particles"].astype(float)
+            if part.empty or weights.sum() == 0:  # no particle inside the margins
+                continue
             out.append(
                 {
                     "where": label,
