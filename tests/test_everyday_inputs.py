@@ -359,9 +359,11 @@ COST_RUN = ["n_per_length=3200", "t_end=0.2", "output_times=[0.2]"]
 
 def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
     """Two runs at once in threads of one process (as Snakemake's in-process jobs) each
-    report about the CPU time of the same run made alone (within 25 %; 1 % here), and no
-    more CPU than wall time: the thread's CPU time, not the process's (which counts both
-    runs: 2x)."""
+    report about the CPU time of the same run made alone, and no more CPU than wall time:
+    the thread's CPU time, not the process's. The process's counts both runs' work, 2x a
+    solo run's whatever the load (measured 1.39 s against 0.69 s); the thread's reads 1.01x
+    on an idle machine and up to 1.26x in CI beside another test worker (two runs and a
+    worker on two cores share caches), so the bound sits between, at 1.6x."""
     import threading
 
     from sphshock.scene import load_scene
@@ -388,7 +390,7 @@ def test_cpu_seconds_are_the_runs_own_in_threads_of_one_process():
         assert r.cpu_seconds <= 1.05 * r.wall_seconds
         ratio = r.cpu_seconds / solo.cpu_seconds
         print(f"solo {solo.cpu_seconds:.3f} s, in a 2-job process {r.cpu_seconds:.3f} s")
-        assert 0.75 < ratio < 1.25, (r.cpu_seconds, solo.cpu_seconds, r.wall_seconds)
+        assert 0.6 < ratio < 1.6, (r.cpu_seconds, solo.cpu_seconds, r.wall_seconds)
         assert r.run_array_bytes == solo.run_array_bytes > 0
 
 
