@@ -123,3 +123,15 @@ def test_case_table_reads_back_as_the_summary_reads_it(studies, tmp_path):
     assert len(table) == len(studies["sweep"].cases)
     assert isinstance(pd.read_csv(path, sep="\t"), pd.DataFrame)
     assert yaml.safe_load(table["overrides"].iloc[0])
+
+
+def test_case_digest_follows_the_cases(config):
+    """The case tables' Snakemake param: equal for equal cases, changed with the grid (a
+    constant digest would never rewrite a table whose cases changed)."""
+    from sphshock.studies.grid import Study
+
+    same = Study(copy.deepcopy(config))
+    assert Study(config).case_digest() == same.case_digest()
+    fewer = copy.deepcopy(config)
+    fewer["grids"][0]["alpha_rho"] = fewer["grids"][0]["alpha_rho"][:1]
+    assert Study(fewer).case_digest() != same.case_digest()
