@@ -185,10 +185,10 @@ class EnergyScheme(RiemannScheme):
         return particles.energy.copy()
 
     def sound_and_impedance(self, particles, fixed, rho, e):
-        """c of the initial state by the kernels' own EoS; Z = rho c is the kernel's, per
-        state."""
+        """c and Z = rho c of the initial state by the kernels' own EoS (the kernel
+        recomputes both for every state)."""
         _, sound = pressure_and_sound(fixed.eos_kind, fixed.eos_params, rho, e)
-        return sound, particles.rho0 * eos.sound_speed(particles.Ca)
+        return sound, rho * sound
 
     def pressure(self, lf, fixed, rho, half) -> dict:
         e = lf.e_half + half * lf.de_prev
