@@ -60,6 +60,9 @@ TENSIONS = ("none", "total_lagrangian")
 # (tied, carries tension: the Godunov reference's closed faces) or `push` (unbonded: pushes
 # only, opens when it would pull, closes when the faces meet). A gap at t = 0 is `push`.
 CONTACTS = ("bond", "push")
+# The reconstruction of riemann's pair states (numerics.reconstruction): none (first order)
+# or limited linear reconstruction to the pair midpoint (docs/scheme.md).
+RECONSTRUCTIONS = ("none", "van_albada")
 # Settings of the energy equation's scheme (sph.schemes.EnergyScheme), unset without it.
 ENERGY_NUMERICS = ("receding_dissipation", "spacing_relaxation")
 
@@ -101,6 +104,11 @@ class Numerics(StrictModel):
         ge=0,
         description="with the energy equation, the rate (in c/h) at which rho relaxes to the "
         "density of the particle spacing away from layer boundaries (default 1; 0: off)",
+    )
+    reconstruction: Literal[RECONSTRUCTIONS] = Field(
+        "none",
+        description="riemann: the pair states reconstructed to the pair midpoint with a "
+        "slope limiter (van_albada) before the Riemann problem, or the particle states (none)",
     )
     tension: Literal[TENSIONS] = Field(
         "none",

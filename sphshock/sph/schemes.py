@@ -52,6 +52,7 @@ class PaperScheme:
             "riemann": False,
             "energy": False,
             "total_lagrangian": False,
+            "reconstruction": False,
         }
 
     def switches(self) -> ks.Switches:
@@ -136,11 +137,31 @@ class RiemannScheme(PaperScheme):
     def switch_values(self) -> dict:
         return {
             **super().switch_values(),
-            "spacing_relaxation": False,
+            "spacing_relaxation": self.reconstructed,
             "delta_diffusion": False,
             "mass_flux": self.plan.mass_flux,
             "riemann": True,
+            "reconstruction": self.reconstructed,
         }
+
+    @property
+    def reconstructed(self) -> bool:
+        """numerics.reconstruction: the pair states reconstructed to the midpoint, limited;
+        with it the continuity density relaxes to the spacing's within each layer, which
+        removes the shock's start-up bias of a plateau that the smaller dissipation no
+        longer smooths away (docs/scheme.md)."""
+        return self.numerics.reconstruction != "none"
+
+    def params(self) -> ks.Params:
+        if not self.reconstructed:
+            return super().params()
+        rate = self.numerics.spacing_relaxation
+        return super().params()._replace(relax=1.0 if rate is None else rate, relax_ends=False)
+
+    def fixed(self, particles, scene=None) -> ks.Fixed:
+        """With reconstruction the relaxation's regions are the layers."""
+        fixed = super().fixed(particles, scene)
+        return fixed._replace(interface=fixed.layer) if self.reconstructed else fixed
 
     def warm_up_data(self) -> dict:
         data = super().warm_up_data()
@@ -169,7 +190,10 @@ class EnergyScheme(RiemannScheme):
             super()
             .params()
             ._replace(
-                receding=self.numerics.receding_dissipation,
+                # reconstructed jumps need no tuning of Pi on receding pairs
+                receding=1.0
+                if self.numerics.reconstruction != "none"
+                else self.numerics.receding_dissipation,
                 relax=self.numerics.spacing_relaxation,
                 relax_ends=False,
             )

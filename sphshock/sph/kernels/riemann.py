@@ -29,6 +29,60 @@ so that the kick changes sum m (u^2/2 + e) of the half-step state by round-off o
 from numba import njit
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def limited(slope_half, half_jump):
+    """The half-slope s = (df/dx)_i (x_m - x_i) limited against the half-jump d = (f_j -
+    f_i)/2 of the pair: van Albada's phi(r) = (r^2 + r)/(r^2 + 1) (van Albada, van Leer &
+    Roberts 1982; Toro 2009 sec. 14.4) of r = s/d, zero where s and d differ in sign and
+    capped at 1, so that f_L = f_i + phi d and f_R = f_j - phi' d never cross: the
+    reconstructed jump f_R - f_L = (2 - phi - phi') d keeps the sign of d and is no larger,
+    and the pair's dissipation stays non-negative. phi(1) = 1: a linear field leaves no jump."""
+    if slope_half * half_jump <= 0.0:
+        return 0.0
+    r = slope_half / half_jump
+    return half_jump * min(1.0, r * (r + 1.0) / (r * r + 1.0))
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def layer_slopes(x, stage, fixed, work, pairs):
+    """Per particle du/dx and dp/dx from the neighbours of its own layer (a gradient across a
+    layer boundary is a jump, not a slope), normalised so that a linear field's is exact:
+        (df/dx)_i = sum_j V_j (f_j - f_i) r_ij w_ij / sum_j V_j r_ij^2 w_ij,
+    w_ij = |dW_ij(h_i)/dx_i| / r_ij (the kernel-gradient-weighted least squares of
+    Price 2012 sec. 2.3 in 1D). A particle without a neighbour in its layer gets slope 0."""
+    pair_start, pair_j, ei, ej = pairs.start, pairs.j, pairs.ei, pairs.ej
+    u, p, vol, grad, layer = stage.u, work.p, work.vol, work.grad, fixed.layer
+    slope_u, slope_p, norm = work.slope_u, work.slope_p, work.slope_norm
+    n = x.size
+    for i in range(n):
+        slope_u[i] = 0.0
+        slope_p[i] = 0.0
+        norm[i] = 0.0
+    for i in range(n):
+        su = sp = sn = 0.0
+        for k in range(pair_start[i], pair_start[i + 1]):
+            j = pair_j[k]
+            if layer[i] != layer[j]:
+                continue
+            r = x[j] - x[i]
+            wi = vol[j] * grad[i] * ei[k] * r
+            wj = vol[i] * grad[j] * ej[k] * r
+            du, dp = u[j] - u[i], p[j] - p[i]
+            su += wi * du
+            sp += wi * dp
+            sn += wi * r
+            slope_u[j] += wj * du
+            slope_p[j] += wj * dp
+            norm[j] += wj * r
+        slope_u[i] += su
+        slope_p[i] += sp
+        norm[i] += sn
+    for i in range(n):
+        if norm[i] > 0.0:
+            slope_u[i] /= norm[i]
+            slope_p[i] /= norm[i]
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
     """Rates D rho/Dt and Du/Dt of the `riemann` scheme (docs/scheme.md), pair by pair.
@@ -72,6 +126,9 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
     for i in range(n):
         drho[i] = 0.0
         du[i] = 0.0
+    if len(sw.reconstruction):
+        layer_slopes(x, stage, fixed, work, pairs)
+    slope_u, slope_p = work.slope_u, work.slope_p
     for i in range(n):
         drho_i = 0.0
         du_i = 0.0
@@ -84,9 +141,21 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
             z_j = impedance[j]
             inv_zs = 1.0 / (z_i + z_j)
             u_star = (z_i * u[i] + z_j * u[j]) * inv_zs
+            if len(sw.reconstruction) and layer[i] == layer[j]:
+                # the states reconstructed to the midpoint, limited: the jumps left are
+                # O(h^2) where the flow is smooth, O(1) at a discontinuity
+                half = 0.5 * r
+                half_u, half_p = 0.5 * (u[j] - u[i]), 0.5 * (p[j] - p[i])
+                w = 2.0 * half_u - limited(slope_u[i] * half, half_u)
+                w -= limited(slope_u[j] * half, half_u)  # u_R - u_L
+                p_jump = 2.0 * half_p - limited(slope_p[i] * half, half_p)
+                p_jump -= limited(slope_p[j] * half, half_p)  # p_R - p_L
+            else:
+                w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
+                p_jump = p[j] - p[i]
             if len(sw.mass_flux):
                 if layer[i] != layer[j]:
-                    u_star += alpha_rho * (p[i] - p[j]) * inv_zs  # r_ij = -1
+                    u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
             drho_i += cont[i] * vol[j] * 2.0 * (u[i] - u_star) * dwi
             drho[j] -= cont[j] * vol[i] * 2.0 * (u[j] - u_star) * dwj
             a = b = 0.0
@@ -99,7 +168,6 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
             else:
                 f = 2.0 * inv_zs * (z_j * p_omega[i] * dwi + z_i * p_omega[j] * dwj)
             if len(sw.viscosity):
-                w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
                 # the impedances of an approaching pair, grown for a strong shock
                 grow = 0.5 * beta * max(0.0, -w)
                 zs_i = z_i + grow / inv_rho[i]

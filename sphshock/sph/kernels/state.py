@@ -78,6 +78,9 @@ class Work(NamedTuple):
     u_bar: np.ndarray  # the kick's mean velocity (energy scheme, compatible update)
     F: np.ndarray  # the deformation gradient (total-Lagrangian)
     p_l: np.ndarray  # P/L = -p/L (total-Lagrangian)
+    slope_u: np.ndarray  # du/dx within the particle's layer (reconstruction)
+    slope_p: np.ndarray  # dp/dx within the particle's layer (reconstruction)
+    slope_norm: np.ndarray  # the normalisation of both (reconstruction)
 
 
 class Pairs(NamedTuple):
@@ -133,6 +136,7 @@ class Switches(NamedTuple):
     riemann: tuple  # the pair Riemann rates (`riemann`), not the paper's (`paper`)
     energy: tuple  # the internal-energy equation, p(rho, e)
     total_lagrangian: tuple  # total-Lagrangian bodies and contacts
+    reconstruction: tuple  # riemann's pair states reconstructed to the midpoint, limited
 
 
 class Segment(NamedTuple):
