@@ -21,7 +21,7 @@ class StrictModel(BaseModel):
 
 # Fields added for real materials (issue 20), left out of a dump while unset, so that the
 # dump (and every digest of it) of a scene of the paper's model is what it was before.
-_UNSET_WHEN = {"eos": "barotropic", "source": "", "units": None}
+_UNSET_WHEN = {"eos": "barotropic", "source": "", "units": None, "reconstruction": "none"}
 
 
 def drop_unset(data: dict, names) -> dict:

@@ -65,6 +65,9 @@ CONTACTS = ("bond", "push")
 RECONSTRUCTIONS = ("none", "van_albada")
 # Settings of the energy equation's scheme (sph.schemes.EnergyScheme), unset without it.
 ENERGY_NUMERICS = ("receding_dissipation", "spacing_relaxation")
+# Settings left out of a scene's dump when unset, so that the digests of scenes that do not
+# use them stay as they were before the settings existed.
+UNSET_NUMERICS = (*ENERGY_NUMERICS, "reconstruction", "shock_mach")
 
 
 class Numerics(StrictModel):
@@ -110,6 +113,13 @@ class Numerics(StrictModel):
         description="riemann: the pair states reconstructed to the pair midpoint with a "
         "slope limiter (van_albada) before the Riemann problem, or the particle states (none)",
     )
+    shock_mach: float = Field(
+        None,
+        ge=0,
+        description="with reconstruction, the approach speed (in units of the pair's mean "
+        "sound speed) from which a pair is taken as a shock's and keeps the particle states "
+        "(default 0.2)",
+    )
     tension: Literal[TENSIONS] = Field(
         "none",
         description="treatment of tension: none, or total_lagrangian (each layer a "
@@ -123,7 +133,7 @@ class Numerics(StrictModel):
 
     @model_serializer(mode="wrap")
     def _dump(self, handler):
-        return drop_unset(handler(self), ENERGY_NUMERICS)
+        return drop_unset(handler(self), UNSET_NUMERICS)
 
     @model_validator(mode="before")
     @classmethod

@@ -22,6 +22,11 @@ from .kernels import state as ks
 
 # numerics.tension that selects `TotalLagrangianScheme`
 TOTAL_LAGRANGIAN = "total_lagrangian"
+# With reconstruction, a pair approaching faster than this many mean sound speeds keeps the
+# particle states (numerics.shock_mach): the pairs of a shock's front and of an impact's
+# start-up, where a reconstruction from one-sided slopes would under-dissipate. 0.2 was the
+# best of 0, 0.1, 0.2, 0.5 on the sandwich and bilayer targets (docs/scheme.md).
+SHOCK_MACH = 0.2
 
 
 def _boundaries(*keys: np.ndarray) -> np.ndarray:
@@ -74,6 +79,7 @@ class PaperScheme:
             receding=1.0,
             relax=num.alpha_rho,  # the `volume` form relaxes at alpha_rho c/h
             relax_ends=True,
+            shock_mach=0.0,
         )
 
     def fixed(self, particles, scene=None) -> ks.Fixed:
@@ -155,8 +161,16 @@ class RiemannScheme(PaperScheme):
     def params(self) -> ks.Params:
         if not self.reconstructed:
             return super().params()
-        rate = self.numerics.spacing_relaxation
-        return super().params()._replace(relax=1.0 if rate is None else rate, relax_ends=False)
+        rate, mach = self.numerics.spacing_relaxation, self.numerics.shock_mach
+        return (
+            super()
+            .params()
+            ._replace(
+                relax=1.0 if rate is None else rate,
+                relax_ends=False,
+                shock_mach=SHOCK_MACH if mach is None else mach,
+            )
+        )
 
     def fixed(self, particles, scene=None) -> ks.Fixed:
         """With reconstruction the relaxation's regions are the layers."""

@@ -39,8 +39,10 @@ def limited(slope_half, half_jump):
     and the pair's dissipation stays non-negative. phi(1) = 1: a linear field leaves no jump."""
     if slope_half * half_jump <= 0.0:
         return 0.0
-    r = slope_half / half_jump
-    return half_jump * min(1.0, r * (r + 1.0) / (r * r + 1.0))
+    if abs(slope_half) >= abs(half_jump):  # r >= 1: phi(r) >= 1, capped
+        return half_jump
+    s, d = slope_half, half_jump
+    return s * d * (s + d) / (s * s + d * d)  # d phi(s/d), one division
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -115,7 +117,7 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
     """
     pair_start, pair_j, ei, ej = pairs.start, pairs.j, pairs.ei, pairs.ej
     share_i, share_j = pairs.share_i, pairs.share_j
-    u, impedance, drho, du = stage.u, stage.impedance, stage.drho, stage.du
+    u, impedance, sound, drho, du = stage.u, stage.impedance, stage.sound, stage.drho, stage.du
     p, grad, inv_rho, vol, cont, p_omega = (
         work.p, work.grad, work.inv_rho, work.vol, work.cont, work.p_omega
     )  # fmt: skip
@@ -141,21 +143,25 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
             z_j = impedance[j]
             inv_zs = 1.0 / (z_i + z_j)
             u_star = (z_i * u[i] + z_j * u[j]) * inv_zs
-            if len(sw.reconstruction) and layer[i] == layer[j]:
-                # the states reconstructed to the midpoint, limited: the jumps left are
-                # O(h^2) where the flow is smooth, O(1) at a discontinuity
-                half = 0.5 * r
-                half_u, half_p = 0.5 * (u[j] - u[i]), 0.5 * (p[j] - p[i])
-                w = 2.0 * half_u - limited(slope_u[i] * half, half_u)
-                w -= limited(slope_u[j] * half, half_u)  # u_R - u_L
-                p_jump = 2.0 * half_p - limited(slope_p[i] * half, half_p)
-                p_jump -= limited(slope_p[j] * half, half_p)  # p_R - p_L
-            else:
-                w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
+            w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
+            boundary = layer[i] != layer[j]
+            smooth = u[i] - u[j] < par.shock_mach * 0.5 * (sound[i] + sound[j])
+            if len(sw.reconstruction) and smooth:
+                # the states reconstructed to the midpoint, limited, each side by the slope
+                # of its own layer: the jumps left are O(h^2) where the flow is smooth, O(1)
+                # at a discontinuity (u and p are continuous across a contact). A pair that
+                # approaches faster than shock_mach times its mean sound speed is in a
+                # shock's start-up or front and keeps the first-order jumps (docs/scheme.md)
+                half, half_u = 0.5 * r, 0.5 * w
+                w -= limited(slope_u[i] * half, half_u) + limited(slope_u[j] * half, half_u)
+            if len(sw.mass_flux) and boundary:
                 p_jump = p[j] - p[i]
-            if len(sw.mass_flux):
-                if layer[i] != layer[j]:
-                    u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
+                if len(sw.reconstruction) and smooth:
+                    half, half_p = 0.5 * r, 0.5 * p_jump  # p_R - p_L, as u's
+                    p_jump -= limited(slope_p[i] * half, half_p) + limited(
+                        slope_p[j] * half, half_p
+                    )
+                u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
             drho_i += cont[i] * vol[j] * 2.0 * (u[i] - u_star) * dwi
             drho[j] -= cont[j] * vol[i] * 2.0 * (u[j] - u_star) * dwj
             a = b = 0.0

@@ -124,6 +124,7 @@ class Params(NamedTuple):
     receding: float  # the factor of Pi on receding pairs (energy scheme)
     relax: float  # the spacing relaxation's rate, in c/h
     relax_ends: bool  # the spacing relaxation acts on the free ends too (one-sided V)
+    shock_mach: float  # reconstruction: pairs approaching faster (in mean c) stay first order
 
 
 class Switches(NamedTuple):
