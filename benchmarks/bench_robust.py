@@ -22,10 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
+from sphshock.analysis import acoustic_pulse
 from sphshock.analysis import plateau_errors as errors
 from sphshock.analysis.shock_tube import SOD_LEFT, SOD_RIGHT, sod_errors
 from sphshock.exact.gas_riemann import gas_riemann
-from sphshock.scene import load_scene, scene_from_dict
+from sphshock.scene import load_scene
 from sphshock.sph import output, solver
 from sphshock.sph.effects import plan_effects
 
@@ -35,7 +36,6 @@ VARIANTS = {
     "riemann (first order)": {**RIEMANN, "reconstruction": "none"},
     "riemann + van_albada": {**RIEMANN, "reconstruction": "van_albada"},
 }
-PULSE_AMPLITUDE = 1e-3  # u of the pulse's peak, in units of c: acoustic
 
 
 def cpu_model() -> str:
@@ -95,34 +95,8 @@ def bilayer(variant, ratio, n=400):
     return {"worst": float(plateaus[plateaus.headline == 1].rho_mean_rel_error.max())}
 
 
-def pulse_error(variant, n, t_end=0.5):
-    """L1 of u against the exact right-going linear pulse u = A exp(-((x - 1 - c t)/0.1)^2) in
-    one material (rho0 = Ca = 1, c = Z = 1; rho = rho0 + Ca p, p = Z u), over the pulse."""
-    scene = scene_from_dict(
-        {
-            "name": "pulse",
-            "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
-            "layers": [{"material": "a", "x": [0.0, 3.0]}],
-            "n_per_length": n,
-            "t_end": t_end,
-            "numerics": VARIANTS[variant],
-        }
-    )
-    particles = solver.make_particles(scene)
-    shape = PULSE_AMPLITUDE * np.exp(-(((particles.x - 1.0) / 0.1) ** 2))
-    particles.u = shape
-    particles.rho = 1.0 + shape
-    particles.mass = particles.rho / n
-    original = solver.make_particles
-    solver.make_particles = lambda _scene: particles
-    try:
-        result = solver.run(scene, plan_effects(scene), progress=False)
-    finally:
-        solver.make_particles = original
-    state = result.states[-1]
-    exact = PULSE_AMPLITUDE * np.exp(-(((state["x"] - 1.0 - t_end) / 0.1) ** 2))
-    inside = np.abs(state["x"] - 1.0 - t_end) < 0.5
-    return float(np.sum(np.abs(state["u"] - exact)[inside]) / n / PULSE_AMPLITUDE)
+def pulse_error(variant, n):
+    return acoustic_pulse.l1_error(acoustic_pulse.run_pulse(n, VARIANTS[variant]))
 
 
 def sod(variant, n):

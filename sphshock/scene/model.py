@@ -222,7 +222,8 @@ class Scene(StrictModel):
             if real and (numerics is None or isinstance(numerics, dict)):
                 numerics = dict(numerics or {})
                 numerics.setdefault("scheme", "riemann")
-                numerics.setdefault("receding_dissipation", 0.0)
+                if numerics.get("reconstruction", "none") == "none":
+                    numerics.setdefault("receding_dissipation", 0.0)
                 numerics.setdefault("spacing_relaxation", 1.0)
                 data = {**data, "numerics": numerics}
         return data
@@ -301,11 +302,29 @@ class Scene(StrictModel):
                 f"numerics.scheme: {num.scheme} has no energy equation, which the materials' "
                 "equations of state need; set numerics.scheme=riemann"
             )
+        reconstructed = num.reconstruction != "none"
+        if reconstructed and num.scheme != "riemann":
+            out.append(
+                f"numerics.reconstruction: the {num.scheme} scheme has no reconstruction; "
+                "set numerics.scheme=riemann or drop it"
+            )
+        if num.shock_mach is not None and not reconstructed:
+            out.append(
+                "numerics.shock_mach: applies only with reconstruction; set "
+                "numerics.reconstruction=van_albada or drop it"
+            )
+        if num.receding_dissipation is not None and reconstructed:
+            out.append(
+                "numerics.receding_dissipation: with reconstruction every pair takes the "
+                "dissipation of its reconstructed jump; drop it"
+            )
         for name in ENERGY_NUMERICS:
+            if name == "spacing_relaxation" and reconstructed:
+                continue  # the reconstructed scheme relaxes within each layer
             if not self.has_energy and getattr(num, name) is not None:
                 out.append(
                     f"numerics.{name}: applies only with the energy equation (a material "
-                    "with eos other than barotropic); drop it"
+                    "with eos other than barotropic) or reconstruction; drop it"
                 )
         if self.has_energy and num.tension != "none":
             out.append(

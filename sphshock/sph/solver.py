@@ -187,15 +187,19 @@ def output_schedule(scene: Scene) -> list[float]:
     return sorted(set([0.0, *scene.output_times, scene.t_end]))
 
 
-def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResult:
+def run(
+    scene: Scene, plan: EffectsPlan | None = None, progress=None, particles: Particles | None = None
+) -> RunResult:
     """Integrate a scene from t = 0 to t_end with the effects of `plan`.
 
     `progress` is a callable taking a line of text (default: stderr, for runs
-    longer than a few seconds); pass `False` to silence it.
+    longer than a few seconds); pass `False` to silence it. `particles`: an initial state
+    of the scene's particles other than its layers' uniform one (`make_particles(scene)`
+    changed in place, e.g. a smooth pulse: `sphshock.analysis.acoustic_pulse`).
     """
     plan = plan or plan_effects(scene)
     check_run(scene, plan)  # RunTooLarge before anything is allocated
-    particles = make_particles(scene)
+    particles = make_particles(scene) if particles is None else particles
     scheme = scheme_for(scene.numerics, plan)
     state = RunState(particles, scene, scheme)
     dt_max = scene.time_step()

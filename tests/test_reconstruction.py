@@ -1,0 +1,170 @@
+"""The `riemann` scheme with its pair states reconstructed to the midpoint
+(numerics.reconstruction = van_albada; issue 27), at the scheme's own settings: kappa = 4,
+variable h, the adaptive step. The limiter's properties, the slopes, the order on a smooth
+pulse, and the targets it reaches beside the first-order scheme (the same runs, side by side:
+`python benchmarks/bench_robust.py`). Each bound sits just outside the value measured, in
+the comment beside it.
+"""
+
+import numpy as np
+import pytest
+from helpers.runs import cached_run, conserves, row, table
+
+from sphshock.analysis import acoustic_pulse
+from sphshock.scene import scene_from_dict
+from sphshock.sph.effects import plan_effects
+from sphshock.sph.kernels import rates
+from sphshock.sph.kernels.riemann import layer_slopes, limited
+from sphshock.sph.run_state import RunState
+from sphshock.sph.schemes import scheme_for
+from sphshock.sph.solver import make_particles
+
+RIEMANN = {"scheme": "riemann", "dt": None}
+RECONSTRUCTED = {**RIEMANN, "reconstruction": "van_albada"}
+SETS = ("numerics.scheme=riemann", "numerics.dt=null", "numerics.reconstruction=van_albada")
+
+
+# --- the limiter and the slopes ---------------------------------------------------------------
+
+
+def test_limiter_is_van_albada_capped_and_never_crosses_the_states():
+    """phi(r) = (r^2 + r)/(r^2 + 1) below r = 1, 1 above, 0 for opposite signs; the
+    reconstructed jump 2 d - phi_i - phi_j keeps the sign of the raw jump 2 d and is no
+    larger, so the pair dissipation stays non-negative."""
+    d = 0.5
+    for r, phi in [(-1.0, 0.0), (0.0, 0.0), (0.5, 0.6), (1.0, 1.0), (3.0, 1.0)]:
+        assert limited(r * d, d) == pytest.approx(phi * d, rel=1e-15)
+        assert limited(-r * d, -d) == pytest.approx(-phi * d, rel=1e-15)  # odd
+    rng = np.random.default_rng(1)
+    for s_i, s_j, half in rng.normal(size=(2000, 3)) * [1.0, 1.0, 1.0]:
+        jump = 2 * half - limited(s_i, half) - limited(s_j, half)
+        assert jump * half >= 0.0 and abs(jump) <= 2 * abs(half)
+
+
+def slopes_of(u, p, layers, n=100):
+    """du/dx and dp/dx of `layer_slopes` for particles on a lattice of 1/n over [0, 1] with
+    the given fields, after the rates' own preparation (pairs, volumes, gradients)."""
+    scene = scene_from_dict(
+        {
+            "name": "slopes",
+            "materials": {"a": {"rho0": 1.0, "Ca": 1.0}},
+            "layers": [{"material": "a", "x": list(edge)} for edge in layers],
+            "n_per_length": n,
+            "t_end": 0.1,
+            "numerics": RECONSTRUCTED,
+        }
+    )
+    particles = make_particles(scene)
+    state = RunState(particles, scene, scheme_for(scene.numerics, plan_effects(scene)))
+    x = particles.x.copy()
+    stage = state.stage._replace(u=u(x), rho=1.0 + p(x))  # barotropic: p = rho - 1
+    sw = state.switches
+    rates(x, stage, state.fixed, state.work, state.pairs, state.bodies, state.params, sw,
+          sw.riemann, sw.total_lagrangian)  # fmt: skip
+    layer_slopes(x, stage, state.fixed, state.work, state.pairs)
+    return x, state.work.slope_u.copy(), state.work.slope_p.copy()
+
+
+def test_slopes_are_exact_for_a_linear_field_and_stop_at_layer_boundaries():
+    """The normalised gradient of a linear u and p is exact at every particle, the free ends
+    and the layer boundary included (measured 1e-15 relative); a step of u at the boundary
+    of two layers is no slope at all on either side."""
+    x, su, sp = slopes_of(lambda x: 0.3 - 2.0 * x, lambda x: 1e-3 * x, [(0, 0.5), (0.5, 1.0)])
+    assert np.abs(su + 2.0).max() < 1e-12
+    assert np.abs(sp / 1e-3 - 1.0).max() < 1e-10
+    x, su, _ = slopes_of(
+        lambda x: np.where(x < 0.5, 1.0, 0.0), lambda x: 0 * x, [(0, 0.5), (0.5, 1)]
+    )
+    assert np.abs(su).max() == 0.0
+
+
+# --- smooth flow: the order ----------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def pulse_errors():
+    return {
+        scheme: {
+            n: acoustic_pulse.l1_error(acoustic_pulse.run_pulse(n, numerics))
+            for n in (100, 200, 400)
+        }
+        for scheme, numerics in (("first order", RIEMANN), ("reconstructed", RECONSTRUCTED))
+    }
+
+
+def test_smooth_pulse_is_second_order(pulse_errors):
+    """L1 of u over the pulse at t = 0.5, n_l 100, 200, 400: first order 4.48e-2, 2.52e-2,
+    1.36e-2 (orders 0.83, 0.89); reconstructed 9.95e-3, 2.28e-3, 4.24e-4 (orders 2.12,
+    2.43; the target is 1.8)."""
+    first, second = pulse_errors["first order"], pulse_errors["reconstructed"]
+    orders = [np.log2(second[a] / second[b]) for a, b in ((100, 200), (200, 400))]
+    assert min(orders) >= 2.1, orders  # measured 2.12, 2.43
+    assert second[400] <= 4.3e-4  # measured 4.24e-4
+    assert first[400] / second[400] >= 32.0  # measured 32.0
+
+
+# --- the sandwich and the bilayers ----------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def sandwich():
+    return cached_run("zisis2013", *SETS, "n_per_length=400")
+
+
+def test_sandwich_plateaus_reach_their_targets(sandwich):
+    """n_l 400: first plateau -0.0247 % (first order -0.077 %; target 0.05 %), alpha*
+    -0.0315 %, beta* -0.0876 % (-0.102, -0.243 %; target 0.1 %). The alpha|beta oscillation
+    reads 0.0091 (first order 0.0081): the target, 0.004, is missed."""
+    first = row(table(sandwich, [0.1]), 0.1, "plateau 1 (gamma, shock | contact)").rho_mean_bias
+    later = table(sandwich, [0.2])
+    alpha = row(later, 0.2, "plateau 3 (alpha, rarefaction tail | contact)").rho_mean_bias
+    beta = row(later, 0.2, "plateau 4 (beta, contact | shock)").rho_mean_bias
+    assert abs(first) <= 2.6e-4  # measured 2.47e-4
+    assert abs(alpha) <= 3.3e-4 and abs(beta) <= 9.0e-4  # measured 3.15e-4, 8.76e-4
+    assert row(later, 0.2, "interface alpha|beta").oscillation <= 0.0093  # measured 0.00910
+
+
+def test_sandwich_conserves_momentum_and_dissipates_energy(sandwich):
+    """The limiter keeps each pair's dissipation >= 0: the mechanical energy never rises."""
+    ok, detail = conserves(sandwich, momentum=1e-12)
+    assert ok, detail
+
+
+# The worst headline plateau (mean |rho error|, >= 5 particles) at n_l 400, Ca ratio 1:
+# (first order, reconstructed), measured.
+BILAYERS = {0.1: (0.01465, 0.00691), 0.01: (0.03230, 0.01904), 0.001: (0.02834, 0.01519)}
+
+
+@pytest.mark.parametrize("ratio", sorted(BILAYERS))
+def test_light_layers_are_closer_than_first_order(ratio):
+    """Light layers 1:10, 1:100, 1:1000: 0.69, 1.90, 1.52 % against first order's 1.47, 3.23,
+    2.83 % (targets 0.5 % and 1 %: missed; docs/scheme.md says where the rest comes from)."""
+    result = cached_run(
+        "bilayer",
+        *SETS,
+        f"materials.beta.rho0={ratio!r}",
+        "materials.beta.Ca=1.0",
+        "n_per_length=400",
+    )
+    assert result.completed, result.failure["message"]
+    frame = table(result)
+    plateaus = frame[(frame.kind == "plateau") & (frame.n_particles >= 5) & (frame.time > 0)]
+    worst = plateaus[plateaus.headline == 1].rho_mean_rel_error.max()
+    assert worst <= 1.03 * BILAYERS[ratio][1], worst
+
+
+# --- strong shocks and contacts at rest -------------------------------------------------------
+
+
+@pytest.mark.parametrize("u", [3.0, 6.0])
+def test_strong_impacts_run_to_the_end(u):
+    """u = 3 and 6 into the same material (4.2x, 10.9x compressed): the pairs of the impact's
+    start-up approach at more than shock_mach c and keep their full dissipation (with
+    reconstruction there too, u = 6 crossed particles at t = 0.0024). Momentum holds to
+    round-off; the mechanical energy at u = 6 rises by 1.06e-5 of itself once, in the release
+    at the free end at t = 0.186: the spacing relaxation sets rho without work (with
+    numerics.spacing_relaxation = 0 it never rises), within the solver's energy_tolerance."""
+    result = cached_run("homogeneous", *SETS, f"layers.0.u={u}", "n_per_length=200")
+    assert result.completed, result.failure["message"]
+    ok, (drift, rise) = conserves(result, momentum=1e-12)
+    assert drift <= 1e-12 and rise <= 1.1e-5, (drift, rise)  # measured 2e-15, 1.06e-5
