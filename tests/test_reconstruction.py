@@ -94,13 +94,13 @@ def pulse_errors():
 
 def test_smooth_pulse_is_second_order(pulse_errors):
     """L1 of u over the pulse at t = 0.5, n_l 100, 200, 400: first order 4.48e-2, 2.52e-2,
-    1.36e-2 (orders 0.83, 0.89); reconstructed 9.95e-3, 2.28e-3, 4.24e-4 (orders 2.12,
-    2.43; the target is 1.8)."""
+    1.35e-2 (orders 0.83, 0.90); reconstructed 1.034e-2, 2.64e-3, 7.04e-4 (orders 1.97,
+    1.91; the target is 1.8; n_l 800 1.79e-4, 1.98: benchmarks/bench_robust.py)."""
     first, second = pulse_errors["first order"], pulse_errors["reconstructed"]
     orders = [np.log2(second[a] / second[b]) for a, b in ((100, 200), (200, 400))]
-    assert min(orders) >= 2.1, orders  # measured 2.12, 2.43
-    assert second[400] <= 4.3e-4  # measured 4.24e-4
-    assert first[400] / second[400] >= 32.0  # measured 32.0
+    assert min(orders) >= 1.9, orders  # measured 1.97, 1.91
+    assert second[400] <= 7.1e-4  # measured 7.04e-4
+    assert first[400] / second[400] >= 19.0  # measured 19.3
 
 
 # --- the sandwich and the bilayers ----------------------------------------------------------

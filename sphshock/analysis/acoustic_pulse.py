@@ -2,10 +2,11 @@
 where nothing is discontinuous.
 
 The right-going simple wave of linear acoustics, u = A g(x - c t), p = Z u and rho = 1 + p
-(rho0 = Ca = 1: c = Z = 1, eqs. 3 and 8), g a Gaussian of width 0.1, A = 1e-3
-(so that the nonlinear steepening, of relative size A t/width, stays below the errors
-measured). Its L1 error of u falls as h^2 for a second-order scheme and as h for a first-
-order one; a limiter that clips the pulse's extremum shows as an order between.
+(rho0 = Ca = 1: c = Z = 1, eqs. 3 and 8), g a Gaussian of width 0.1, A = 1e-5:
+the pulse's own nonlinear steepening moves it by about A t, which at A = 1e-3 read 4e-4 of
+L1 at t = 0.5 by itself (the error of n_l 400) and stalled the order beyond. The L1 error
+of u falls as h^2 for a second-order scheme and as h for a first-order one; a limiter that
+clips the pulse's extremum shows as an order between.
 """
 
 import numpy as np
@@ -14,7 +15,7 @@ from sphshock.scene import Scene, scene_from_dict
 from sphshock.sph import solver
 from sphshock.sph.effects import plan_effects
 
-AMPLITUDE = 1e-3  # u at the peak, in units of c
+AMPLITUDE = 1e-5  # u at the peak, in units of c
 CENTRE, WIDTH = 1.0, 0.1  # of the pulse at t = 0
 LENGTH = 3.0  # the material's extent, [0, LENGTH]: the free ends stay out of reach
 

@@ -378,6 +378,8 @@ def _table(rows: list, scene: Scene, ds: xr.Dataset, margin_h, osc_h, shift, cel
                 "weighted (m/rho), rho relative, u over u_scale, p over p_scale"
             ),
             "settings": ds.attrs.get("settings", ""),
+            # the run's particles apart where the exact solution has no gap (sph.separation)
+            "spurious_gap": str(ds.attrs.get("spurious_gap", "")),
         }
     )
     return table

@@ -305,6 +305,10 @@ def run_attributes(result: RunResult) -> dict:
         "under_resolved_time": (result.under_resolved or {}).get("time", np.nan),
         "under_resolved_layer": (result.under_resolved or {}).get("layer", -1),
         "under_resolved": (result.under_resolved or {}).get("message", ""),
+        # particles apart beyond the kernel's reach where the exact solution has no gap
+        "spurious_gap_time": (result.spurious_gap or {}).get("time", np.nan),
+        "spurious_gap_x": (result.spurious_gap or {}).get("x", np.nan),
+        "spurious_gap": (result.spurious_gap or {}).get("message", ""),
         "completed": int(result.completed),
         "failure_message": failure.get("message", ""),
         "failure_time": failure.get("time", np.nan),

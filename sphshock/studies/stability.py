@@ -9,7 +9,9 @@ summary (`sphshock.studies.summary`) gathers each run's status and error table. 
 that summary and
 
 - **classifies each case** (`classify`):
-  ``unstable``   the run was stopped by the stability guard (its criterion and time kept);
+  ``unstable``   the run was stopped by the stability guard (its criterion and time kept),
+                 or it completed with particles apart where the exact solution has no gap
+                 (outcome ``separated``, `sphshock.sph.separation`);
   ``under-resolved`` it was stopped after a layer (or the compressed zone of one) became
                  thinner than 2 h of its neighbours (`sphshock.sph.resolution`): the
                  resolution, not the scheme, gave out; it does not end the stable reach of
@@ -144,7 +146,7 @@ def classify(
     status = frame.get("errors_status", pd.Series("ok", index=frame.index)).astype(str)
 
     def category(row, ok):
-        if row["completed"] != 1:
+        if row["completed"] != 1 or row.get("outcome") == "separated":
             return "under-resolved" if row.get("outcome") == "under-resolved" else "unstable"
         if ok != "ok" or not np.isfinite(row["error"]):
             return "unmeasured"

@@ -39,8 +39,10 @@ CASE_VARIABLES = {
     "failure_time": ("time at which the run became unstable (NaN if it completed)", "1"),
     "failure_criterion": ("stability criterion that failed (empty if completed)", ""),
     "outcome": (
-        "completed, unstable (stopped by the stability guard) or under-resolved (stopped "
-        "after a layer became thinner than 2 h of its neighbours: sphshock.sph.resolution)",
+        "completed, unstable (stopped by the stability guard), under-resolved (stopped "
+        "after a layer became thinner than 2 h of its neighbours: sphshock.sph.resolution) or "
+        "separated (completed, but its particles opened a gap where the exact solution has "
+        "none: sphshock.sph.separation)",
         "",
     ),
     "under_resolved_time": (
