@@ -32,8 +32,9 @@ from sphshock.sph.effects import plan_effects
 
 OUT = Path(__file__).parent / "results"
 RIEMANN = {"scheme": "riemann", "dt": None}  # the scheme's own constants, the adaptive step
+FIRST_ORDER = "riemann (first order)"
 VARIANTS = {
-    "riemann (first order)": {**RIEMANN, "reconstruction": "none"},
+    FIRST_ORDER: {**RIEMANN, "reconstruction": "none"},
     "riemann + van_albada": {**RIEMANN, "reconstruction": "van_albada"},
 }
 
@@ -99,8 +100,8 @@ def pulse_error(variant, n):
     return acoustic_pulse.l1_error(acoustic_pulse.run_pulse(n, VARIANTS[variant]))
 
 
-def sod(variant, n):
-    result = run("sod", [f"n_per_length={n}", *settings(variant, ["reconstruction"])])
+def sod(variant, n, extra=()):
+    result = run("sod", [f"n_per_length={n}", *settings(variant, ["reconstruction"]), *extra])
     state = result.states[-1]
     t = result.times[-1]
     err = sod_errors(state["x"], state["rho"], state["u"], state["p"], t, 1.0)
@@ -145,6 +146,10 @@ def main():
                 n: pulse_error(v, n) for n in ((200, 400) if quick else (100, 200, 400, 800))
             },
             "sod": {n: sod(v, n) for n in ((400,) if quick else (400, 800))},
+            # the first-order energy scheme's knob: Pi on receding pairs too (0 by default)
+            "sod_receding_on": sod(v, 400, ["numerics.receding_dissipation=1"])
+            if v == FIRST_ORDER
+            else None,
             "impact": {u: impact(v, u) for u in (3.0, 6.0, 10.0)},
         }
         print(v, json.dumps(rows[v], indent=1, default=str), flush=True)
@@ -202,6 +207,12 @@ def table(rows, ns) -> str:
             percent(a["sod"][n]["entropy_rise_tail"]),
             percent(b["sod"][n]["entropy_rise_tail"]),
         )
+    on = a["sod_receding_on"]
+    add(
+        "Sod first order with Pi on receding pairs, n 400: L1 rho; entropy",
+        f"{on['L1_rho']:.2e}; {percent(on['entropy_rise_tail'])}",
+        "-",
+    )
     for u in a["impact"]:
         add(f"impact u = {u:g}, n_l 200", a["impact"][u], b["impact"][u])
     ca, cb = a["ns_per_particle_step"], b["ns_per_particle_step"]

@@ -32,13 +32,13 @@ def paper_apart():
 def test_blocks_flying_apart_are_flagged_everywhere(paper_apart):
     """The paper's scheme: the middle pair is beyond 4 h at the sample of t = 0.0333
     (measured), where the exact solution is material at p* = -0.33."""
-    gap = paper_apart.spurious_gap
-    assert paper_apart.completed and gap is not None
-    assert gap["time"] < 0.04 and abs(gap["x"] - 0.5) < 0.01, gap  # measured 0.0333, 0.4975
+    gaps = paper_apart.gaps.gaps
+    assert paper_apart.completed and len(gaps) == 1
+    assert gaps[0]["time"] < 0.04 and abs(gaps[0]["x"] - 0.5) < 0.01  # measured 0.0333, 0.4975
     ds = run_dataset(paper_apart)
-    assert "a gap where the exact solution has none" in ds.attrs["spurious_gap"]
-    assert ds.attrs["spurious_gap_time"] == gap["time"]
-    assert error_table(ds).attrs["spurious_gap"] == ds.attrs["spurious_gap"]
+    assert "beyond the kernel's reach" in ds.attrs["gaps"]
+    assert list(ds.attrs["gap_times"]) == [gaps[0]["time"]]
+    assert "where the exact solution has no gap" in error_table(ds).attrs["spurious_gap"]
     assert run_record(ds)["outcome"] == "separated"
 
 
@@ -47,7 +47,7 @@ def test_held_together_by_total_lagrangian_tension():
         {**APART, "numerics": {"scheme": "riemann", "tension": "total_lagrangian"}}
     )
     result = run(scene, progress=False)
-    assert result.completed and result.spurious_gap is None
+    assert result.completed and not result.gaps.gaps
     assert run_record(run_dataset(result))["outcome"] == "completed"
 
 
@@ -64,6 +64,9 @@ def test_a_gap_the_exact_solution_has_is_no_failure():
     result = run(scene, progress=False)
     state = result.states[-1]
     assert state["x"][100] - state["x"][99] > 0.05  # apart: 0.08 at t = 0.1
-    assert result.completed and result.spurious_gap is None
+    ds = run_dataset(result)
+    assert result.completed and len(result.gaps.gaps) == 1
+    assert error_table(ds).attrs["spurious_gap"] == ""
+    assert run_record(ds)["outcome"] == "completed"
     result = run(load_scene("hard-gap-collision"), progress=False)
-    assert result.completed and result.spurious_gap is None
+    assert result.completed and not result.gaps.gaps

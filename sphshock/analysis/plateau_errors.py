@@ -59,6 +59,8 @@ from sphshock.exact.solution import ExactSolution, exact_solutions
 from sphshock.io import file_attributes, write_csv, write_netcdf
 from sphshock.scene import Scene, scene_from_dict
 
+from .separation import spurious_gap
+
 SMALL_FRACTION = 0.01
 # An interface is not measured for oscillations while a wave crosses it: the exact p varies
 # by more than this fraction of the contact pressure near it.
@@ -378,8 +380,8 @@ def _table(rows: list, scene: Scene, ds: xr.Dataset, margin_h, osc_h, shift, cel
                 "weighted (m/rho), rho relative, u over u_scale, p over p_scale"
             ),
             "settings": ds.attrs.get("settings", ""),
-            # the run's particles apart where the exact solution has no gap (sph.separation)
-            "spurious_gap": str(ds.attrs.get("spurious_gap", "")),
+            # the run's particles apart where the exact solution has no gap
+            "spurious_gap": spurious_gap(ds, scene),
         }
     )
     return table

@@ -305,10 +305,9 @@ def run_attributes(result: RunResult) -> dict:
         "under_resolved_time": (result.under_resolved or {}).get("time", np.nan),
         "under_resolved_layer": (result.under_resolved or {}).get("layer", -1),
         "under_resolved": (result.under_resolved or {}).get("message", ""),
-        # particles apart beyond the kernel's reach where the exact solution has no gap
-        "spurious_gap_time": (result.spurious_gap or {}).get("time", np.nan),
-        "spurious_gap_x": (result.spurious_gap or {}).get("x", np.nan),
-        "spurious_gap": (result.spurious_gap or {}).get("message", ""),
+        # gaps opened between particles that started within reach (sph.separation); their
+        # times and places in gap_times, gap_x where there are any
+        "gaps": result.gaps.message if result.gaps else "",
         "completed": int(result.completed),
         "failure_message": failure.get("message", ""),
         "failure_time": failure.get("time", np.nan),
@@ -317,4 +316,16 @@ def run_attributes(result: RunResult) -> dict:
         "failure_criterion": failure.get("criterion", ""),
         "python": platform.python_version(),
         "host": platform.node(),
+        **gap_attributes(result),
+    }
+
+
+def gap_attributes(result: RunResult) -> dict:
+    """gap_times, gap_x: where and when each recorded gap opened (absent without gaps)."""
+    gaps = result.gaps.gaps if result.gaps else []
+    if not gaps:
+        return {}
+    return {
+        "gap_times": np.array([g["time"] for g in gaps]),
+        "gap_x": np.array([g["x"] for g in gaps]),
     }

@@ -1,24 +1,23 @@
 """Gaps: neighbouring particles that move apart beyond the kernel's reach.
 
 Once two neighbours are further apart than kappa max(h_i, h_j) no pair joins them: the
-material has separated there, as if it had spalled. That is right where the exact solution
-opens a gap (a gap of the scene closing and opening again, an unbonded contact pulled
-apart), and a failure of the scheme everywhere else: the paper's scheme lets two blocks of
-one material drawn apart at u = -/+0.4 fly apart at t = 0.03, although the material holds
-the tension (p* = -0.33) and the exact solution keeps them together. A run that opens a gap
-where the exact solution has none is flagged (`spurious_gap*` in the run file): it is not
-`status: ok` whatever else it reaches, and the stability study counts it as unstable.
+material has separated there. That is right where the exact solution opens a gap (a gap of
+the scene closing and opening again, an unbonded contact pulled apart), and a failure of the
+scheme everywhere else: the paper's scheme lets two blocks of one material drawn apart at
+u = -/+0.4 fly apart at t = 0.03, although the material holds the tension (p* = -0.33) and
+the exact solution keeps them together. The run records each gap that opens between
+particles that started within reach of each other (`gap_times`, `gap_x` and `gaps` in the run
+file); `sphshock.analysis.separation` asks the exact solution whether it has the gap too
+(the run itself does not depend on the exact solutions, so that an edit of them reruns the
+summaries, not the runs).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from sphshock.exact.solution import exact_solution
-
-# at most this many exact solutions per run spent on gaps the exact solution also has (each
-# may be a Godunov reference): enough for a gap that opens and closes a few times
-MAX_CONFIRMATIONS = 8
+# at most this many gaps recorded per run: enough for a contact that opens a few times
+MAX_GAPS = 8
 
 
 def open_gaps(x, h, kappa: float) -> np.ndarray:
@@ -27,50 +26,40 @@ def open_gaps(x, h, kappa: float) -> np.ndarray:
 
 
 class GapWatch:
-    """Watches a run's states for gaps that open between particles that started within reach
-    of each other, and checks each against the exact solution at its time."""
+    """Records the gaps that open in a run's states between particles that started within
+    reach of each other: each once, at the first sample that sees it open."""
 
-    def __init__(self, scene, x0, h0):
-        self.scene = scene
-        self.kappa = scene.numerics.kappa
-        self.apart_at_start = set(open_gaps(x0, h0, self.kappa).tolist())
-        self.confirmed = set()  # gaps the exact solution also has, by left particle
-        self.confirmations = 0
-        self.spurious: dict | None = None
+    def __init__(self, kappa: float, x0, h0):
+        self.kappa = kappa
+        self.seen = set(open_gaps(x0, h0, kappa).tolist())  # apart at the start, or recorded
+        self.gaps: list[dict] = []
 
-    def check(self, state: dict, t: float, step: int) -> dict | None:
-        """The first spurious gap seen so far ({time, x, particle, message}), or None."""
-        if self.spurious is not None or self.confirmations >= MAX_CONFIRMATIONS:
-            return self.spurious
+    def check(self, state: dict, t: float, step: int) -> None:
+        if len(self.gaps) >= MAX_GAPS:
+            return
         x, h = state["x"], state["h"]
-        new = [
-            i
-            for i in open_gaps(x, h, self.kappa).tolist()
-            if i not in self.apart_at_start and i not in self.confirmed
-        ]
-        if not new:
-            return None
-        middles = np.array([0.5 * (x[i] + x[i + 1]) for i in new])
-        self.confirmations += 1
-        try:
-            vacuum = exact_solution(self.scene, t).sample(middles)["material"] == -1
-        except Exception:  # noqa: BLE001 - a scene without an exact solution: not judged
-            self.confirmations = MAX_CONFIRMATIONS
-            return None
-        self.confirmed.update(i for i, v in zip(new, vacuum) if v)
-        for i, mid, v in zip(new, middles, vacuum):
-            if not v:
-                width = x[i + 1] - x[i]
-                self.spurious = {
+        for i in open_gaps(x, h, self.kappa).tolist():
+            if i in self.seen or len(self.gaps) >= MAX_GAPS:
+                continue
+            self.seen.add(i)
+            self.gaps.append(
+                {
                     "time": float(t),
-                    "x": float(mid),
+                    "x": float(0.5 * (x[i] + x[i + 1])),
                     "particle": int(i),
                     "step": int(step),
-                    "message": (
-                        f"particles {i} and {i + 1} are {width:.3g} apart at x = {mid:.6g}, "
-                        f"t = {t:.6g} (beyond the kernel's reach, {self.kappa:g} h): a gap "
-                        "where the exact solution has none"
-                    ),
+                    "width": float(x[i + 1] - x[i]),
                 }
-                break
-        return self.spurious
+            )
+
+    @property
+    def message(self) -> str:
+        if not self.gaps:
+            return ""
+        g = self.gaps[0]
+        more = f" ({len(self.gaps)} gaps in all)" if len(self.gaps) > 1 else ""
+        return (
+            f"particles {g['particle']} and {g['particle'] + 1} are {g['width']:.3g} apart at "
+            f"x = {g['x']:.6g}, t = {g['time']:.6g}, beyond the kernel's reach "
+            f"({self.kappa:g} h){more}"
+        )

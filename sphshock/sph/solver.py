@@ -123,8 +123,8 @@ class RunResult:
     # the first state with a layer too thin for the kernels beside it (sph.resolution), if any:
     # a run may complete through it; a failure after it is `under-resolved`, not `unstable`
     under_resolved: dict | None = None
-    # the first gap between particles where the exact solution has none (`separation`)
-    spurious_gap: dict | None = None
+    # gaps opened between particles that started within reach (`separation`)
+    gaps: GapWatch | None = None
     # numerics.tension = total_lagrangian: per output time the contacts' lambda, gap, closed
     contacts: list = field(default_factory=list)
     bodies: object = None  # contacts.Bodies of a total-Lagrangian run
@@ -208,7 +208,7 @@ def run(
     dt_max = scene.time_step()
     result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
     report = _progress_printer(progress)
-    gaps = GapWatch(scene, particles.x, state.stage.h)
+    gaps = GapWatch(scene.numerics.kappa, particles.x, state.stage.h)
 
     result.compile_seconds = warm_up(scheme)
     wall0, cpu0 = time.perf_counter(), time.thread_time()
@@ -246,7 +246,7 @@ def run(
             result.under_resolved = result.under_resolved or under_resolved(
                 synced, particles, scene, t, step
             )
-            result.spurious_gap = gaps.check(synced, t, step)
+            gaps.check(synced, t, step)
             report(t, scene.t_end, step, time.perf_counter() - wall0)
         if result.failure:
             # a failure that follows a layer squeezed below the resolution is that
@@ -270,6 +270,7 @@ def run(
         if state.contacts is not None:
             result.contacts.append(state.contacts.snapshot())
     result.bodies = state.contacts
+    result.gaps = gaps
     result.dt_history = np.concatenate(state.dt_log) if state.dt_log else np.empty(0)
     result.steps = step
     result.wall_seconds = time.perf_counter() - wall0

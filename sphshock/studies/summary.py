@@ -85,8 +85,12 @@ def run_record(ds: xr.Dataset) -> dict:
     # runs written before the under-resolved status existed are unstable when they failed
     failed_as = str(attrs.get("failure_status", "")) or "unstable"
     out["outcome"] = "completed" if completed else failed_as
-    if completed and str(attrs.get("spurious_gap", "")):
-        out["outcome"] = "separated"  # a gap where the exact solution has none
+    if completed and "gap_times" in attrs:
+        from sphshock.analysis.plateau_errors import run_scene
+        from sphshock.analysis.separation import spurious_gap
+
+        if spurious_gap(ds, run_scene(ds)):
+            out["outcome"] = "separated"  # a gap where the exact solution has none
     if completed:
         out["failure_time"] = np.nan
     out["t_reached"] = float(ds["time"].max()) if ds.sizes.get("time", 0) else np.nan
