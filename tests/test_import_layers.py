@@ -1,14 +1,17 @@
 """The package's layers: every import inside `sphshock` runs downwards (read with `ast`).
 
 From the bottom: the base modules (the scene and thermo packages, io, sources, checks,
-console, numba_cache, the package itself), then exact, sph, analysis, studies, figures, and
-the command (cli, __main__) on top. A module may import its own layer and those below,
-never one above. The rerun digests of the workflow (`sphshock.sources`) follow the same
-imports, so the test also checks that a simulation's code holds no analysis, study or
-figure module.
+console, numba_cache, the package itself), then exact, sph, analysis, studies, figures, the
+Python API (api) and the command (cli, __main__) on top. A module may import its own layer
+and those below, never one above. The rerun digests of the workflow (`sphshock.sources`)
+follow the same imports, so the test also checks that a simulation's code holds no
+analysis, study or figure module. The package re-exports the API lazily (PEP 562: a name,
+not an import), so importing it, or a simulation's modules, loads none of the API.
 """
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -32,9 +35,10 @@ LAYERS = {
     "sphshock.analysis": 3,
     "sphshock.studies": 4,
     "sphshock.figures": 5,
-    "sphshock.cli": 6,
-    "sphshock.cli_parser": 6,
-    "sphshock.__main__": 6,
+    "sphshock.api": 6,
+    "sphshock.cli": 7,
+    "sphshock.cli_parser": 7,
+    "sphshock.__main__": 7,
 }
 
 
@@ -119,3 +123,20 @@ def test_a_run_does_not_load_analysis_studies_or_figures():
     files = {str(p.relative_to(PACKAGE)) for p in sources.verb_files("run")}
     assert "sph/kernels/riemann.py" in files and "sph/solver.py" in files
     assert not [f for f in files if f.startswith(("analysis/", "studies/", "figures/"))], files
+
+
+def test_the_package_exports_the_api_lazily():
+    """`from sphshock import open_runs` works, yet `import sphshock` (which every module
+    of a run imports first) loads neither the API nor xarray: the digests' reading of
+    imports rightly leaves the API out of every verb's code."""
+    import sphshock
+    from sphshock import api
+
+    assert set(sphshock.LAZY) == set(api.__all__)
+    assert all(getattr(sphshock, name) is getattr(api, name) for name in api.__all__)
+    assert [m for _, m in package_imports(PACKAGE / "__init__.py")] == ["sphshock._version"]
+    code = "import sys, sphshock; print(sorted({'sphshock.api', 'xarray'} & set(sys.modules)))"
+    loaded = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.strip()
+    assert loaded == "[]", loaded
