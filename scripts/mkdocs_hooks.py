@@ -3,8 +3,8 @@ repository has them (``../config/README.md``), which a site built from docs/ alo
 hold. Here config/README.md becomes the site's page ``config.md``, every link into docs/
 or to that page is pointed at the site's page, and a link to any other file of the
 repository, or to a page left out of the site (``exclude_docs``: docs/prototypes/), is kept
-as its text and the file's path; a link to nothing is left for MkDocs to report. With them `mkdocs build --strict`
-checks every other link, as it should."""
+as its text and the file's path; a link to nothing is left for MkDocs to report, so that
+`mkdocs build --strict` fails on it."""
 
 from __future__ import annotations
 
