@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import sphshock
 from sphshock.cli import EXIT_BAD_INPUT, main
 
 matplotlib.use("Agg")
@@ -55,9 +56,10 @@ def test_a_run_file_plots_against_x_and_names_its_parameters(study):
 
 def test_a_study_combines_in_one_call_failed_and_short_runs_too(study):
     paths = sorted(study.glob("*.nc"))
-    # as README.md and docs/data.md call it: coords="all" stacks the scalar coordinates that
-    # are equal in every file too (scheme, ...), preprocess reads each small file whole
-    # (xarray's lazy padding of differently sized files reads netCDF element by element)
+    # as docs/data.md calls it by hand (sphshock.open_runs, below, is the loader): coords="all"
+    # stacks the scalar coordinates that are equal in every file too (scheme, ...),
+    # preprocess reads each small file whole (xarray's lazy padding of differently sized
+    # files reads netCDF element by element)
     with xr.open_mfdataset(
         paths,
         combine="nested",
@@ -81,6 +83,12 @@ def test_a_study_combines_in_one_call_failed_and_short_runs_too(study):
     # the dense grid of the study
     dense = grid["rho"].unstack("case")
     assert set(dense.dims) == {*axes, "time", "particle"}
+    # the loader gives the same study, failed and short runs too
+    runs = sphshock.open_runs(paths)
+    assert runs.sizes["case"] == 4 and runs["status"].sel(layout="no_viscosity").item() == "failed"
+    assert np.isnan(runs["rho"].sel(layout="no_viscosity", time=0.01)).all()
+    got = runs["rho"].sel(layout="sandwich", alpha_rho=0.0, time=0.01).squeeze().values
+    assert np.array_equal(got, expected)
 
 
 def test_bad_case_argument_is_one_line_exit_2(tmp_path, capsys):
