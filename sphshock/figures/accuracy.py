@@ -8,8 +8,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from sphshock.figures.style import figure_title, plain_log_axes, pyplot, save_figure
-from sphshock.figures.summary import UNSTABLE_COLOR
+from sphshock.figures.style import (
+    SERIES_COLORS,
+    SERIES_LINESTYLES,
+    UNSTABLE_COLOR,
+    figure_title,
+    plain_log_axes,
+    pyplot,
+    save_figure,
+    series,
+)
 from sphshock.studies.accuracy import BASELINE, WORK_PRECISION_MEASURES
 
 MEASURE_TITLES = {
@@ -44,7 +52,6 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
         squeeze=False,
         layout="constrained",
     )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for r, scene in enumerate(scenes):
         for c, measure in enumerate(measures):
             ax = axes[r, c]
@@ -77,8 +84,9 @@ def work_precision_figure(ds: xr.Dataset, path, measures=WORK_PRECISION_MEASURES
                 label = f"alpha_rho {alpha:g}: order {q:.2f}" + (
                     f" ± {dq:.2f}" if np.isfinite(dq) else ""
                 )
-                color = colors[a % len(colors)]
-                ax.loglog(t[ok], err[ok], "o-", color=color, ms=4, lw=1.3, label=label)
+                style = series(a)
+                color = style["color"]
+                ax.loglog(t[ok], err[ok], **style, ms=4, lw=1.3, label=label)
                 for x, y, n in zip(t[ok], err[ok], line["n_per_length"].values[ok]):
                     ax.annotate(
                         f"{int(n)}",
@@ -161,8 +169,6 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
     fitted exponents."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(13, 10), layout="constrained")
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    styles = ["-", "--", ":", "-."]
     n = ds["n_per_length"].values.astype(float)
     fit_min = ds.attrs.get("fit_min_n_per_length", 0)
     panels = (
@@ -179,8 +185,7 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
                 ax.loglog(
                     n[ok],
                     line[name].values[ok],
-                    "o" + styles[a % len(styles)],
-                    color=colors[s % len(colors)],
+                    **_scene_alpha_style(s, a),
                     ms=4,
                     label=f"{scene}, alpha_rho {alpha:g}: exponent {e:.2f}",
                 )
@@ -205,8 +210,7 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
             right.semilogx(
                 n[ok],
                 rate.values[ok] / 1e6,
-                "o" + styles[a % len(styles)],
-                color=colors[s % len(colors)],
+                **_scene_alpha_style(s, a),
                 ms=4,
                 label=f"{scene}, alpha_rho {alpha:g}",
             )
@@ -231,6 +235,11 @@ def cost_figure(ds: xr.Dataset, path) -> Path:
     return save_figure(fig, path)
 
 
+def _scene_alpha_style(s: int, a: int) -> dict:
+    """The cost figure's lines: colour and marker the scene's, line style the alpha_rho's."""
+    return {**series(s), "linestyle": SERIES_LINESTYLES[a % len(SERIES_LINESTYLES)]}
+
+
 def effects_figure(
     ds: xr.Dataset, path, measures=("plateau_mean", "plateau_max", "l1", "oscillation")
 ) -> Path:
@@ -247,7 +256,7 @@ def effects_figure(
         squeeze=False,
         layout="constrained",
     )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = SERIES_COLORS
     width = 0.8 / len(ns)
     labels = ["all on" if o == BASELINE else f"{o} off" for o in offs]
     for r, variant in enumerate(variants):

@@ -6,15 +6,16 @@ from pathlib import Path
 
 import xarray as xr
 
-FACE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
-FLYER_MARKERS = ["o", "s", "^", "D", "v"]
-FLYER_LINES = ["-", "--", ":", "-."]
+from sphshock.figures.style import SERIES_COLORS as FACE_COLORS
+from sphshock.figures.style import SERIES_LINESTYLES as FLYER_LINES
+from sphshock.figures.style import SERIES_MARKERS as FLYER_MARKERS
 
 
 def transmitted_stress_figure(ds: xr.Dataset, path) -> Path:
     """One column per stack. Top: the stress transmitted at each face (colour) by the first
     shock, SPH points (marker: the flyer; `stress`, the face's first plateau) on the exact
-    chain's lines (line style: the flyer). Bottom: the points' relative errors, SPH stress
+    chain's lines (line style: the flyer; each line's face number at its right end).
+    Bottom: the points' relative errors, SPH stress
     (filled) and the plateau behind the shock in the layer (open). Failed runs' points are
     drawn while measured (before their stop)."""
     from sphshock.figures.style import figure_legend, figure_title, pyplot, save_figure
@@ -56,6 +57,16 @@ def transmitted_stress_figure(ds: xr.Dataset, path) -> Path:
                     color=color,
                     lw=1.0,
                 )
+                top.annotate(
+                    str(k),
+                    (v_curve[-1], float(curve.isel(face=k).values[-1])),
+                    xytext=(-2, 1),
+                    textcoords="offset points",
+                    ha="right",
+                    va="bottom",
+                    fontsize=7,
+                    color=color,
+                )
                 v = cases["velocity"].values
                 f = cases.isel(face=k)
                 top.plot(v, f["stress"].values, marker, color=color, ms=5, ls="none")
@@ -90,7 +101,7 @@ def transmitted_stress_figure(ds: xr.Dataset, path) -> Path:
             [],
             [],
             ls=FLYER_LINES[i % len(FLYER_LINES)],
-            marker=FLYER_MARKERS[i % 5],
+            marker=FLYER_MARKERS[i % len(FLYER_MARKERS)],
             color="k",
             label=f"flyer {f}",
         )

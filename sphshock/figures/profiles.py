@@ -14,7 +14,7 @@ from sphshock.analysis.plateau_errors import run_scene
 from sphshock.exact.solution import exact_solutions
 from sphshock.exact.waves import wave_pattern
 
-from .style import pyplot, save_figure
+from .style import OKABE_ITO, pyplot, save_figure
 
 plt = pyplot()
 
@@ -91,8 +91,15 @@ def profile_figure(
             ex = sol.sample(ex_grid)
         for col, var in enumerate(("rho", "p", "u")):
             ax = axes[row, col]
-            ax.plot(x, values[var], ".", ms=2.5, color="tab:blue", label="SPH particles")
-            ax.plot(grid, interp[var], "-", lw=1.0, color="tab:orange", label="SPH interpolation")
+            ax.plot(x, values[var], ".", ms=2.5, color=OKABE_ITO["blue"], label="SPH particles")
+            ax.plot(
+                grid,
+                interp[var],
+                "-",
+                lw=1.0,
+                color=OKABE_ITO["vermillion"],
+                label="SPH interpolation",
+            )
             if ex is not None:
                 label = (
                     "exact (chained Riemann problems)"
@@ -117,11 +124,11 @@ def wave_diagram(
     scene = pattern.scene
     t_end = t_end if t_end is not None else min(scene.t_end, pattern.valid_until)
     styles = {
-        "shock": ("tab:red", "-"),
+        "shock": (OKABE_ITO["vermillion"], "-"),
         "contact": ("k", "-"),
         "free surface": ("0.5", "-"),
-        "rarefaction head": ("tab:blue", "--"),
-        "rarefaction tail": ("tab:blue", ":"),
+        "rarefaction head": (OKABE_ITO["blue"], "--"),
+        "rarefaction tail": (OKABE_ITO["blue"], ":"),
     }
     fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
     bounds = [e.t for e in pattern.epochs] + [np.inf]
@@ -143,7 +150,11 @@ def wave_diagram(
             seen.add(f.kind)
     if np.isfinite(pattern.valid_until) and pattern.valid_until <= t_end:
         ax.axhline(
-            pattern.valid_until, color="tab:purple", lw=0.8, ls="-.", label="chain valid until"
+            pattern.valid_until,
+            color=OKABE_ITO["reddish purple"],
+            lw=0.8,
+            ls="-.",
+            label="chain valid until",
         )
     ax.set_xlabel("x (non-dimensional)")
     ax.set_ylabel("t (non-dimensional)")

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from sphshock.studies.grid import AXES
-from sphshock.studies.stability import CATEGORIES, COLORS, MAIN_AXES, answer_lines
+from sphshock.studies.stability import CATEGORIES, MAIN_AXES, answer_lines
 
 
 def stability_map_figure(
@@ -19,7 +19,14 @@ def stability_map_figure(
     interface treatment); in each, density ratio across and Ca ratio down (rows of other
     resolutions below, for the Ca ratios run there); cells coloured by category, unstable and
     under-resolved cells with the time the run stopped."""
-    from sphshock.figures.style import figure_legend, figure_title, pyplot, save_figure
+    from sphshock.figures.style import STATUS_COLORS as COLORS
+    from sphshock.figures.style import (
+        figure_legend,
+        figure_title,
+        pyplot,
+        save_figure,
+        text_color_on,
+    )
 
     plt = pyplot()
     from matplotlib.colors import ListedColormap
@@ -79,13 +86,21 @@ def stability_map_figure(
                             ha="center",
                             va="center",
                             fontsize=6,
-                            color="white",
+                            color=text_color_on(COLORS[case["category"]]),
                         )
                     elif case["category"] == "inaccurate":
                         text = (
                             f"{100 * case['error']:.0f}%" if case["error"] < 10 else f">{1000:d}%"
                         )
-                        ax.text(j, i, text, ha="center", va="center", fontsize=6)
+                        ax.text(
+                            j,
+                            i,
+                            text,
+                            ha="center",
+                            va="center",
+                            fontsize=6,
+                            color=text_color_on(COLORS["inaccurate"]),
+                        )
             ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5, aspect="auto")
             if n_map in index.index.get_level_values("n_per_length"):
                 ax.axhline(len([1 for n, _ in rows if n == n_map]) - 0.5, color="k", lw=0.8)

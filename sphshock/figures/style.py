@@ -1,5 +1,11 @@
-"""Matplotlib for every figure module: the Agg backend, atomic saving, and a title and a
-legend below the panels that fit the figure's width (the figures use constrained layout).
+"""Matplotlib for every figure module: the Agg backend, atomic saving, a title and a
+legend below the panels that fit the figure's width (the figures use constrained layout),
+and the colours, markers and line styles of every figure.
+
+Colours are the Okabe-Ito palette (Okabe & Ito 2008, "Color Universal Design"): its
+colours stay apart for deuteranopes, protanopes and tritanopes (tests/test_figure_colours.py
+measures it under a simulation of each). Series differ in marker and line style too
+(`series`), so that they are told apart without colour, in grey print as well.
 
 Imported only where figures are drawn.
 """
@@ -12,6 +18,61 @@ from pathlib import Path
 
 from sphshock.console import command
 from sphshock.io import atomic_output, code_version, provenance
+
+# --- colours, markers and line styles ------------------------------------------------------
+
+# the Okabe-Ito palette by name
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky blue": "#56B4E9",
+    "bluish green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish purple": "#CC79A7",
+}
+# the colours of series, in order: every Okabe-Ito colour but black (black draws the exact
+# solutions and the references), yellow last (it is faint on white)
+SERIES_COLORS = tuple(
+    OKABE_ITO[name]
+    for name in ("blue", "orange", "bluish green", "vermillion", "reddish purple", "sky blue")
+) + (OKABE_ITO["yellow"],)
+# series k has marker k and line style k as well as colour k
+# (the three cycles are of 7, 8 and 5: series k and k + 7 still differ in marker and line)
+SERIES_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+SERIES_LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)))
+# what became unstable (bands, hatching, map cells)
+UNSTABLE_COLOR = OKABE_ITO["vermillion"]
+# the categories of the stability maps (`sphshock.studies.stability.CATEGORIES`, and the
+# summary's completed / unstable / not run): apart under every simulated colour blindness,
+# and in lightness (stable dark blue, unstable vermillion, inaccurate yellow)
+STATUS_COLORS = {
+    "stable": OKABE_ITO["blue"],
+    "inaccurate": OKABE_ITO["yellow"],
+    "unstable": UNSTABLE_COLOR,
+    "under-resolved": OKABE_ITO["reddish purple"],
+    "unmeasured": "#595959",
+    "not run": "#ececec",
+}
+
+
+def series(k: int) -> dict:
+    """Colour, marker and line style of the `k`-th series (keywords of ``ax.plot``): each
+    cycles on its own, so that two series differ in at least one besides colour."""
+    return {
+        "color": SERIES_COLORS[k % len(SERIES_COLORS)],
+        "marker": SERIES_MARKERS[k % len(SERIES_MARKERS)],
+        "linestyle": SERIES_LINESTYLES[k % len(SERIES_LINESTYLES)],
+    }
+
+
+def text_color_on(background) -> str:
+    """Black or white, whichever reads better on `background` (a cell's colour)."""
+    from matplotlib.colors import to_rgb
+
+    r, g, b = to_rgb(background)
+    return "black" if 0.299 * r + 0.587 * g + 0.114 * b > 0.55 else "white"
 
 
 def pyplot():

@@ -35,10 +35,21 @@ from sphshock.analysis.selection import (
 from sphshock.io import read_netcdf
 from sphshock.studies.grid import AXES, parse_stem
 
-from .style import figure_legend, figure_title, pyplot, save_figure
+from .style import (
+    SERIES_COLORS,
+    SERIES_LINESTYLES,
+    SERIES_MARKERS,
+    STATUS_COLORS,
+    UNSTABLE_COLOR,
+    figure_legend,
+    figure_title,
+    pyplot,
+    save_figure,
+    series,
+    text_color_on,
+)
 
 ND = "non-dimensional"
-UNSTABLE_COLOR = "#c0392b"
 
 
 def _fmt(value) -> str:
@@ -105,7 +116,6 @@ def errors_vs_alpha_rho(
         sharex=True,
         layout="constrained",
     )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (ca, z) in enumerate(combos):
         ax = axes.flat[k]
         point = {**selection, "Ca_ratio": ca, "impedance_ratio": z}
@@ -117,9 +127,9 @@ def errors_vs_alpha_rho(
         for m, name in enumerate(measures):
             values = worst_over_table(ds, name, point).values
             ok = ran & np.isfinite(values) & (values > 0)
-            color = colors[m % len(colors)]
+            color = series(m)["color"]
             drawn += int(ok.sum())
-            ax.plot(alpha[ok], values[ok], "o-", color=color, ms=4, label=_label(ds, name))
+            ax.plot(alpha[ok], values[ok], **series(m), ms=4, label=_label(ds, name))
             stable = ok & (completed.values == 1)
             if name == best_by and stable.any():
                 best = np.nanargmin(np.where(stable, values, np.nan))
@@ -181,7 +191,7 @@ def errors_vs_alpha_rho(
         f"Layout {layout}, {n_per_length} particles per unit length: errors against "
         "alpha_rho\neach point: the worst over all output times (plateau errors: over "
         f"the plateaus beside material interfaces with >= {MIN_PLATEAU_PARTICLES} "
-        "particles); red band: the run became unstable",
+        "particles); shaded band marked 'unstable': the run became unstable",
         fontsize=10,
     )
     figure_legend(fig, handles, labels)
@@ -218,32 +228,30 @@ def cost_vs_resolution(ds: xr.Dataset, path) -> Path:
     fig, (left, right) = plt.subplots(
         1, 2, figsize=(11, 4.4 + 0.3 * 2 * max(1, len(groups))), layout="constrained"
     )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, group in enumerate(groups):
         point = ds.sel(group)
         ran = np.isfinite(point["completed"].values.astype(float))
         n = point["n_per_length"].values[ran]
-        color = colors[k % len(colors)]
+        style = series(k)
+        # colour and marker: the case; solid and filled the solver, dashed and open the job
         left.loglog(
             n,
             point["wall_seconds"].values[ran],
-            "o-",
-            color=color,
+            **{**style, "linestyle": "-"},
             label=f"solver time loop: {_group_label(group)}",
         )
         left.loglog(
             n,
             point["job_wall_seconds"].values[ran],
-            "s--",
-            color=color,
+            **{**style, "linestyle": "--"},
+            mfc="none",
             alpha=0.6,
             label=f"whole job (benchmark): {_group_label(group)}",
         )
         right.semilogx(
             n,
             point["particle_steps_per_second"].values[ran] / 1e6,
-            "o-",
-            color=color,
+            **style,
             label=_group_label(group),
         )
     if groups:
@@ -298,7 +306,6 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
         sharey=True,
         layout="constrained",
     )
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, group in zip(axes.flat, groups):
         point = ds.sel(group)
         ran = np.isfinite(point["completed"].values.astype(float))
@@ -306,9 +313,7 @@ def errors_vs_resolution(ds: xr.Dataset, path, measures: list[str] | None = None
         for m, name in enumerate(measures):
             values = worst_over_table(ds, name, group).values
             ok = ran & np.isfinite(values) & (values > 0)
-            ax.loglog(
-                n[ok], values[ok], "o-", color=colors[m % len(colors)], label=_label(ds, name)
-            )
+            ax.loglog(n[ok], values[ok], **series(m), label=_label(ds, name))
         first = worst_over_table(ds, measures[0], group).values
         ok = ran & np.isfinite(first) & (first > 0)
         if ok.sum() >= 2:
@@ -347,7 +352,8 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
         squeeze=False,
         layout="constrained",
     )
-    cmap = ListedColormap(["#ececec", UNSTABLE_COLOR, "#27ae60"])
+    shown = ("not run", "unstable", "stable")  # grid values 0, 1, 2
+    cmap = ListedColormap([STATUS_COLORS[name] for name in shown])
     for ax, layout in zip(axes.flat, layouts):
         selection = {"layout": layout, "n_per_length": n_per_length}
         combos = _combinations(ds, selection) if n_per_length in ds["n_per_length"] else []
@@ -361,7 +367,13 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
                 if status[col] == 0:
                     t = float(point["failure_time"].values[col])
                     ax.text(
-                        col, row, f"{t:.2g}", ha="center", va="center", fontsize=7, color="white"
+                        col,
+                        row,
+                        f"{t:.2g}",
+                        ha="center",
+                        va="center",
+                        fontsize=7,
+                        color=text_color_on(STATUS_COLORS["unstable"]),
                     )
         ax.imshow(grid, cmap=cmap, vmin=0, vmax=2, aspect="auto")
         ax.set_xticks(range(alpha.size))
@@ -374,9 +386,9 @@ def stability_map(ds: xr.Dataset, n_per_length: int, path) -> Path:
     figure_legend(
         fig,
         [
-            Patch(color="#27ae60", label="completed to t_end"),
-            Patch(color=UNSTABLE_COLOR, label="unstable (number: the time it stopped)"),
-            Patch(color="#ececec", label="not run"),
+            Patch(color=STATUS_COLORS["stable"], label="completed to t_end"),
+            Patch(color=STATUS_COLORS["unstable"], label="unstable (number: the time it stopped)"),
+            Patch(color=STATUS_COLORS["not run"], label="not run"),
         ],
         ncol=3,
         fontsize=9,
@@ -397,7 +409,7 @@ FLOOR = 1e-17
 def momentum_drift(run_paths: list, path) -> Path:
     """Delta M(t) = |J(t) - J(0)|/|J(0)| of each run over time, one panel per layout.
 
-    Colour: the inner material (Ca ratio, impedance ratio); line style: alpha_rho.
+    Colour and marker: the inner material (Ca ratio, impedance ratio); line style: alpha_rho.
     """
     plt = pyplot()
     from matplotlib.lines import Line2D
@@ -418,8 +430,7 @@ def momentum_drift(run_paths: list, path) -> Path:
         sharey=True,
         layout="constrained",
     )
-    colors = plt.get_cmap("tab10" if len(combos) <= 10 else "tab20").colors
-    styles = ["-", "--", ":", "-."]
+    colors, markers, styles = SERIES_COLORS, SERIES_MARKERS, SERIES_LINESTYLES
     largest, unstable = 0.0, 0
     for ax, layout in zip(axes.flat, layouts):
         for params, run_path in runs:
@@ -430,11 +441,19 @@ def momentum_drift(run_paths: list, path) -> Path:
             dm = ds["momentum_change_history"].values
             if dm.size:
                 largest = max(largest, float(np.nanmax(dm)))
-            color = colors[
-                combos.index((params["Ca_ratio"], params["impedance_ratio"])) % len(colors)
-            ]
-            style = styles[alphas.index(params["alpha_rho"]) % len(styles)]
-            ax.semilogy(t, np.maximum(dm, FLOOR), style, color=color, lw=1.0, alpha=0.85)
+            combo = combos.index((params["Ca_ratio"], params["impedance_ratio"]))
+            ax.semilogy(
+                t,
+                np.maximum(dm, FLOOR),
+                color=colors[combo % len(colors)],
+                marker=markers[combo % len(markers)],
+                markevery=0.1,
+                ms=4,
+                mfc="none",
+                linestyle=styles[alphas.index(params["alpha_rho"]) % len(styles)],
+                lw=1.0,
+                alpha=0.85,
+            )
             if ds.attrs.get("status") == "failed" and t.size:
                 unstable += 1
                 ax.plot(t[-1], max(dm[-1], FLOOR), "x", color="k", ms=7, mew=1.8)
@@ -449,6 +468,8 @@ def momentum_drift(run_paths: list, path) -> Path:
             [],
             [],
             color=colors[k % len(colors)],
+            marker=markers[k % len(markers)],
+            mfc="none",
             lw=3,
             label="beta: " + _material_label(c, z, short=True),
         )

@@ -12,17 +12,19 @@ from sphshock.scene import MASS_FLUX_FORMS
 from sphshock.sph.effects import FORM_MEANING
 from sphshock.studies.treatments import COST, MEANINGS, MEASURES
 
-FORM_COLORS = {
-    "paper": "tab:blue",
-    "volume": "tab:green",
-    "delta": "tab:orange",
-    "riemann": "tab:red",
+from .style import SERIES_COLORS, SERIES_LINESTYLES, SERIES_MARKERS
+
+# colour and line style: the treatment; marker: its strength
+FORM_STYLES = {
+    form: {"color": SERIES_COLORS[k], "linestyle": SERIES_LINESTYLES[k]}
+    for k, form in enumerate(("paper", "volume", "delta", "riemann"))
 }
+OTHER_FORM = {"color": "k", "linestyle": "-"}
 TREATMENT_MEANING = {
     **FORM_MEANING,
     "riemann": "the riemann scheme (impedance-weighted pair Riemann problems)",
 }
-ALPHA_MARKERS = ["o", "s", "^", "D", "v", "P"]
+ALPHA_MARKERS = SERIES_MARKERS
 
 
 def work_precision_figure(
@@ -33,8 +35,9 @@ def work_precision_figure(
 ) -> Path:
     """Error against cost for every treatment, one column per layout, one row per measure.
 
-    Colour: the treatment; marker: its strength alpha_rho; the points of one (treatment,
-    alpha_rho) are joined across resolutions (n_per_length written at the finest).
+    Colour and line style: the treatment; marker: its strength alpha_rho; the points of one
+    (treatment, alpha_rho) are joined across resolutions (n_per_length written at the
+    finest).
     Runs that became unstable are crosses along the top, at the time they took.
     """
     from sphshock.figures.style import (
@@ -66,8 +69,9 @@ def work_precision_figure(
                 group = group.sort_values("n_per_length")
                 ok = group[group["completed"] == 1]
                 marker = ALPHA_MARKERS[alphas.index(alpha) % len(ALPHA_MARKERS)]
-                color = FORM_COLORS.get(form, "k")
-                ax.loglog(ok[COST], ok[name], marker=marker, color=color, lw=1.2, ms=5)
+                style = FORM_STYLES.get(form, OTHER_FORM)
+                color = style["color"]
+                ax.loglog(ok[COST], ok[name], marker=marker, **style, lw=1.2, ms=5)
                 bad = group[group["completed"] != 1]
                 ax.plot(
                     bad[COST],
@@ -99,7 +103,7 @@ def work_precision_figure(
                     f"layout {layout}\n(n_per_length {', '.join(map(str, n_range))})", fontsize=10
                 )
     handles = [
-        Line2D([], [], color=FORM_COLORS.get(f, "k"), lw=3, label=f"{f}: {TREATMENT_MEANING[f]}")
+        Line2D([], [], **FORM_STYLES.get(f, OTHER_FORM), lw=2, label=f"{f}: {TREATMENT_MEANING[f]}")
         for f in (*MASS_FLUX_FORMS, "riemann")
         if f in set(measures["treatment"])
     ]

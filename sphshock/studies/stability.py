@@ -54,14 +54,7 @@ STABILITY_DIR = "results/stability"
 # its own panels
 MAIN_AXES = ("layout", "n_per_length", "Ca_ratio", "impedance_ratio", "alpha_rho")
 CATEGORIES = ("stable", "inaccurate", "unstable", "under-resolved", "unmeasured")
-COLORS = {
-    "stable": "#27ae60",
-    "inaccurate": "#f39c12",
-    "unstable": "#c0392b",
-    "under-resolved": "#8e44ad",
-    "unmeasured": "#95a5a6",
-    "not run": "#ececec",
-}
+# (their colours: sphshock.figures.style.STATUS_COLORS)
 ORDERS = {
     "lighter": "beta lighter than alpha (density ratio 1:D)",
     "heavier": "beta heavier than alpha (density ratio D:1)",
