@@ -9,6 +9,12 @@
 # reached by name through sphshock/studies/registry.py); every rule runs one `sphshock` verb.
 
 
+from snakemake.utils import min_version
+
+# as pyproject.toml's workflow extra; checked with the Snakemake of requirements/runtime.txt
+min_version("9.0")
+
+
 configfile: "config/config.yaml"
 
 
@@ -26,6 +32,7 @@ report: "workflow/report/workflow.rst"
 
 
 rule all:
+    """The default sweep: the case table, the summary, its figures and the plate-impact study."""
     default_target: True
     input:
         all_targets(),

@@ -83,6 +83,7 @@ summary:
 figures:
   n_per_length: 200   # resolution of the error-vs-alpha_rho and stability figures
   momentum_alpha_rho: [0.0, 0.4]   # the momentum-drift figure shows the runs with these alpha_rho
+figure_format: png   # every figure of the workflow: png, or pdf / svg for vector figures
 
 # Figs. 2-6 of the paper: profiles of the benchmark at n = 400 (needs sphshock.figures)
 paper_profiles:

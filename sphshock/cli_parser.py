@@ -32,6 +32,9 @@ FIGURES = (
     "momentum-drift",
     "paper-profiles",
 )
+# the figures' formats, chosen by the output's suffix (the workflow's config figure_format)
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+FIGURE_HELP = "(.png, .pdf or .svg: the suffix chooses the format)"
 
 
 # the studies of sphshock.studies.registry (`sphshock cases --study NAME`)
@@ -260,7 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         help="the summary (.nc); the runs for momentum-drift; one run for paper-profiles",
     )
-    p.add_argument("--out", type=Path, required=True, help="the figure (.png)")
+    p.add_argument("--out", type=Path, required=True, help=f"the figure {FIGURE_HELP}")
     p.add_argument("--layout", help="errors-vs-alpha-rho: the layout")
     p.add_argument(
         "--n-per-length", type=int, help="errors-vs-alpha-rho, stability-map: the resolution drawn"
@@ -304,9 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--csv", type=Path, help="the tidy per-case, time and plateau table")
     s = steps.add_parser("figures", help="the work-precision, cost and effect figures")
     s.add_argument("summary", type=Path, help="accuracy_cost.nc")
-    s.add_argument("--work-precision", type=Path, help="work-precision figure (.png)")
-    s.add_argument("--cost", type=Path, help="cost against resolution (.png)")
-    s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
+    s.add_argument("--work-precision", type=Path, help=f"work-precision figure {FIGURE_HELP}")
+    s.add_argument("--cost", type=Path, help=f"cost against resolution {FIGURE_HELP}")
+    s.add_argument("--effects", type=Path, help=f"cost of each effect {FIGURE_HELP}")
     s = steps.add_parser("table", help="print the text table of accuracy_cost.nc")
     s.add_argument("summary", type=Path)
     s = steps.add_parser(
@@ -341,14 +344,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cases", type=Path, required=True, help="the classified cases (CSV)")
     p.add_argument("--limits", type=Path, required=True, help="the limits (CSV)")
     p.add_argument("--text", type=Path, required=True, help="the answer and the limits (text)")
-    p.add_argument("--figure", type=Path, required=True, help="the map (PNG)")
+    p.add_argument("--figure", type=Path, required=True, help=f"the map {FIGURE_HELP}")
     p = verb(
         "treatments",
         "compare the interface treatments of a study: measures per case, "
         "work-precision figure, headline on the paper's benchmark",
     )
     p.add_argument("summary", type=Path, help="the treatments summary (.nc)")
-    p.add_argument("--figure", type=Path, required=True, help="work-precision figure (PNG)")
+    p.add_argument(
+        "--figure", type=Path, required=True, help=f"work-precision figure {FIGURE_HELP}"
+    )
     p.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
     p.add_argument("--headline", type=Path, help="headline text file (paper's benchmark)")
     p.add_argument("--headline-layout", help="layout of the headline (with --headline)")
@@ -371,5 +376,5 @@ def build_parser() -> argparse.ArgumentParser:
     _margin_argument(s)
     s = steps.add_parser("figure", help="transmitted stress against flyer velocity per stack")
     s.add_argument("summary", type=Path, help="the study's netCDF (impact summarize --out)")
-    s.add_argument("--out", type=Path, required=True, help="the figure (.png)")
+    s.add_argument("--out", type=Path, required=True, help=f"the figure {FIGURE_HELP}")
     return parser

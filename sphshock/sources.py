@@ -3,9 +3,10 @@
 The workflow's rules carry the digest of their verb as a parameter, so that a result is
 made again when, and only when, the code that makes it changes: a kernel edit reruns the
 simulations, a figure edit only the figures. The files are found by reading imports
-(`ast`), not by a list kept by hand: the module-level imports of `sphshock.cli` and those
-inside the verb's handler ``cmd_<verb>`` (and the CLI's functions it names), then
-everything those import, transitively,
+(`ast`), not by a list kept by hand: the module-level imports of the command's modules
+(`CLI_MODULES`: `sphshock.cli`, and `sphshock.cli_plumbing` with the workflow's verbs) and
+those inside the verb's handler ``cmd_<verb>`` (and the functions of those modules it
+names, in either), then everything those import, transitively,
 with the ``__init__.py`` of every package on the way. The files are those of the
 package this module belongs to, i.e. the installed copy that the jobs run; files an install
 generates (`GENERATED`: setuptools-scm's ``_version.py``) are not code and stay out.
@@ -23,6 +24,9 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).resolve().parent
 PACKAGE = PACKAGE_DIR.name
 CLI_MODULE = f"{PACKAGE}.cli"
+# the modules of the command, whose handlers cmd_<verb> are read one by one: the user's verbs
+# and main (cli), the workflow's steps (cli_plumbing)
+CLI_MODULES = (CLI_MODULE, f"{PACKAGE}.cli_plumbing")
 # Files that an install writes, not code: setuptools-scm writes the version (with the
 # commit) into _version.py at every install (pyproject.toml: tool.setuptools_scm), so a
 # reinstall after a docs-only pull would change the digests and rerun every job.
@@ -90,27 +94,30 @@ def closure(modules, leaves=()) -> set[str]:
     return seen
 
 
-def handler_nodes(verb: str) -> list:
-    """The module-level statements of the CLI but its handlers, and the handler of `verb`
-    with the CLI's functions it names (transitively: `accuracy timed-run` runs `cmd_run`)."""
-    tree = ast.parse(module_file(CLI_MODULE).read_text())
+def handler_nodes(verb: str) -> dict[str, list]:
+    """Per module of `CLI_MODULES`: its module-level imports, and the handler of `verb` and
+    the functions it names, where they stand (transitively and across the modules:
+    `accuracy timed-run`, in cli_plumbing, runs `cmd_run` of cli)."""
     handler = "cmd_" + verb.replace("-", "_")
-    top = [
-        node
-        for node in tree.body
-        if not (isinstance(node, ast.FunctionDef) and node.name.startswith("cmd_"))
-    ]
-    functions = {node.name: node for node in tree.body if isinstance(node, ast.FunctionDef)}
+    nodes, functions = {}, {}
+    for module in CLI_MODULES:
+        tree = ast.parse(module_file(module).read_text())
+        nodes[module] = [n for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
+        for node in tree.body:
+            if isinstance(node, ast.FunctionDef):
+                functions.setdefault(node.name, (module, node))
     if handler not in functions:
-        raise ValueError(f"sphshock has no verb {verb!r} (no {handler} in {CLI_MODULE})")
+        modules = " or ".join(CLI_MODULES)
+        raise ValueError(f"sphshock has no verb {verb!r} (no {handler} in {modules})")
     mine, named = [functions[handler]], {handler}
-    for node in mine:  # grows while it is read
+    for _, node in mine:  # grows while it is read
         for name in ast.walk(node):
             if isinstance(name, ast.Name) and name.id in functions and name.id not in named:
                 named.add(name.id)
                 mine.append(functions[name.id])
-    top_imports = [n for n in top if isinstance(n, (ast.Import, ast.ImportFrom))]
-    return top_imports + mine
+    for module, node in mine:
+        nodes[module].append(node)
+    return nodes
 
 
 def data_files(path: Path) -> set[Path]:
@@ -131,9 +138,10 @@ def data_files(path: Path) -> set[Path]:
 @functools.cache
 def verb_files(verb: str) -> tuple[Path, ...]:
     """The package files that `sphshock <verb>` runs, with their data files, sorted."""
-    modules = {CLI_MODULE, f"{PACKAGE}.__main__"}
-    modules |= imported_modules(CLI_MODULE, handler_nodes(verb))
-    files = {module_file(m) for m in closure(modules, leaves=(CLI_MODULE,))}
+    modules = {*CLI_MODULES, f"{PACKAGE}.__main__"}
+    for module, nodes in handler_nodes(verb).items():
+        modules |= imported_modules(module, nodes)
+    files = {module_file(m) for m in closure(modules, leaves=CLI_MODULES)}
     files = {f for f in files if str(f.relative_to(PACKAGE_DIR)) not in GENERATED}
     return tuple(sorted(files | {d for f in files for d in data_files(f)}))
 

@@ -6,11 +6,12 @@ by its distance in CAM02-UCS (Luo et al. 2006; about 1 is a just noticeable diff
 Measured with colorspacious 1.1.2 (the smallest distance over the three simulations, and
 the pair that has it):
 
-| colours                                         | today's (before issue 29)            | now (sphshock.figures.style)              |
-|-------------------------------------------------|--------------------------------------|-------------------------------------------|
-| series cycle, 7 colours (tab10's first 7)       | 1.6 protan, tab:orange / tab:green   | 11.0 tritan, orange / reddish purple      |
-| stability-map categories, 6                     | 11.7 protan, green / orange          | 13.2 tritan, yellow / "not run" grey      |
-| the maps' ends, stable / unstable               | 14.8 deutan, green / red             | 49.1 protan, blue / vermillion            |
+- the series cycle, 7 colours: today's (tab10's first 7) 1.6, protanopia, tab:orange /
+  tab:green; now (Okabe-Ito) 11.0, tritanopia, orange / reddish purple;
+- the stability map's 6 categories: today's 11.7, protanopia, green / orange; now 13.2,
+  tritanopia, yellow / the light grey of "not run";
+- the maps' ends, stable / unstable: today's 14.8, deuteranopia, green / red; now 49.1,
+  protanopia, blue / vermillion.
 
 The bounds below sit just under the new palette's minimum, above today's.
 """

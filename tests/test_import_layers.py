@@ -34,6 +34,7 @@ LAYERS = {
     "sphshock.figures": 5,
     "sphshock.cli": 6,
     "sphshock.cli_parser": 6,
+    "sphshock.cli_plumbing": 6,
     "sphshock.__main__": 6,
 }
 
@@ -100,11 +101,12 @@ def test_the_check_catches_an_upward_import(tmp_path, monkeypatch):
         assert any(layer(t) > layer("sphshock.sph.solver") for t in targets), line
 
 
-def test_only_the_verb_handlers_of_the_cli_import_lazily():
-    """sources.verb_files reads the module-level imports of cli.py and those inside the
-    verb's handler cmd_<verb>; an import inside any other function of cli.py would be
-    missed by every digest."""
-    tree = ast.parse((PACKAGE / "cli.py").read_text())
+@pytest.mark.parametrize("module", sources.CLI_MODULES)
+def test_only_the_verb_handlers_of_the_cli_import_lazily(module):
+    """sources.verb_files reads the module-level imports of the command's modules (cli.py,
+    cli_plumbing.py) and those inside the verb's handler cmd_<verb>; an import inside any
+    other function of them would be missed by every digest."""
+    tree = ast.parse(sources.module_file(module).read_text())
     hidden = [
         f"{node.name} (line {inner.lineno})"
         for node in ast.walk(tree)

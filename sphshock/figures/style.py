@@ -99,19 +99,23 @@ def pyplot():
 
 
 def save_figure(fig, path, dpi: int = 120) -> Path:
-    """Write the figure to `path` atomically (no half-written PNG), then close it. The PNG's
-    text chunks say what made it: Software (sphshock and its commit), Source (the command
-    line), Creation Time (UTC)."""
+    """Write the figure to `path` atomically (no half-written file), then close it. The
+    suffix chooses the format: .png (at `dpi`), or .pdf and .svg (vector). The file says
+    what made it: a PNG's text chunks Software (sphshock and its commit), Source (the
+    command line) and Creation Time (UTC); a PDF's Creator and Subject, an SVG's Creator
+    and Source, the same."""
     path = Path(path)
     made = provenance(command("sphshock figure"))
+    software = f"sphshock {code_version()}; {made['software_versions']}"
+    source = command("sphshock figure")
     metadata = {
-        "Software": f"sphshock {code_version()}; {made['software_versions']}",
-        "Source": command("sphshock figure"),
-        "Creation Time": made["date_created"],
-    }
+        ".png": {"Software": software, "Source": source, "Creation Time": made["date_created"]},
+        ".pdf": {"Creator": software, "Subject": source},
+        ".svg": {"Creator": software, "Source": source},
+    }.get(path.suffix)
     try:
         with atomic_output(path, suffix=path.suffix) as tmp:
-            fig.savefig(tmp, dpi=dpi, metadata=metadata if path.suffix == ".png" else None)
+            fig.savefig(tmp, dpi=dpi, metadata=metadata)
     finally:
         pyplot().close(fig)
     return path

@@ -191,6 +191,13 @@ properties:
         items: {type: number, minimum: 0}
         default: [0.4]
 
+  figure_format:
+    description: >
+      the file format of every figure the workflow draws, by its suffix: png (raster, 120
+      dpi) or pdf / svg (vector)
+    enum: [png, pdf, svg]
+    default: png
+
   accuracy:
     description: >
       the accuracy and cost study (sphshock/studies/accuracy.py; `snakemake -j2 accuracy_cost`):

@@ -149,15 +149,25 @@ if ACCURACY is not None:
             )
 
     rule accuracy_figures:
-        """Work-precision, cost against resolution, and the cost of each effect (PNG)."""
+        """Work-precision, cost against resolution, and the cost of each effect (figures)."""
         input:
             summary=ACCURACY_NC,
         output:
             work_precision=report(
-                f"{ACCURACY_FIGURES}/work_precision.png", category="Accuracy and cost"
+                f"{ACCURACY_FIGURES}/work_precision{FIGURE_SUFFIX}",
+                caption="../report/accuracy_work_precision.rst",
+                category="Accuracy and cost",
             ),
-            cost=report(f"{ACCURACY_FIGURES}/cost_vs_resolution.png", category="Accuracy and cost"),
-            effects=report(f"{ACCURACY_FIGURES}/effects_cost.png", category="Accuracy and cost"),
+            cost=report(
+                f"{ACCURACY_FIGURES}/cost_vs_resolution{FIGURE_SUFFIX}",
+                caption="../report/accuracy_cost_vs_resolution.rst",
+                category="Accuracy and cost",
+            ),
+            effects=report(
+                f"{ACCURACY_FIGURES}/effects_cost{FIGURE_SUFFIX}",
+                caption="../report/accuracy_effects.rst",
+                category="Accuracy and cost",
+            ),
         log:
             "logs/accuracy/figures.log",
         params:

@@ -72,6 +72,9 @@ CASES_TABLE = "results/cases.tsv"
 SUMMARY_NC = "results/summary.nc"
 SUMMARY_CSV = "results/summary.csv"
 FIGURES = "results/figures"
+# every figure's file ends so (config figure_format: png, pdf or svg); the drawing verbs
+# choose the format by it
+FIGURE_SUFFIX = "." + config["figure_format"]
 
 
 wildcard_constraints:
@@ -170,21 +173,23 @@ def profile_figures():
     if not config["paper_profiles"]:
         return []
     return [
-        f"{FIGURES}/profiles/alpha_rho~{float(a)!r}.png"
+        f"{FIGURES}/profiles/alpha_rho~{float(a)!r}{FIGURE_SUFFIX}"
         for a in config["paper_profiles"]["alpha_rho"]
     ]
 
 
 def summary_figures():
     out = [
-        f"{FIGURES}/stability_map.png",
-        f"{FIGURES}/momentum_drift.png",
-        f"{FIGURES}/cost_vs_resolution.png",
+        f"{FIGURES}/stability_map{FIGURE_SUFFIX}",
+        f"{FIGURES}/momentum_drift{FIGURE_SUFFIX}",
+        f"{FIGURES}/cost_vs_resolution{FIGURE_SUFFIX}",
     ]
-    out += [f"{FIGURES}/errors_vs_alpha_rho/layout~{name}.png" for name in figure_layouts()]
+    out += [
+        f"{FIGURES}/errors_vs_alpha_rho/layout~{name}{FIGURE_SUFFIX}" for name in figure_layouts()
+    ]
     # the figure draws points run at three or more resolutions (figures.summary)
     if any(len(grid["n_per_length"]) >= 3 for grid in config["grids"]):
-        out += [f"{FIGURES}/errors_vs_resolution.png"]
+        out += [f"{FIGURES}/errors_vs_resolution{FIGURE_SUFFIX}"]
     return out
 
 

@@ -1,4 +1,4 @@
-# Summary figures (PNG under results/figures/), each marked for `snakemake --report`.
+# Summary figures (under results/figures/, in the config's figure_format), each marked for `snakemake --report`.
 
 
 localrules:
@@ -16,7 +16,7 @@ rule figure_errors_vs_alpha_rho:
         summary=SUMMARY_NC,
     output:
         report(
-            f"{FIGURES}/errors_vs_alpha_rho/layout~{{layout}}.png",
+            f"{FIGURES}/errors_vs_alpha_rho/layout~{{layout}}{FIGURE_SUFFIX}",
             caption="../report/errors_vs_alpha_rho.rst",
             category="Plateau errors against alpha_rho",
             labels={"layout": "{layout}"},
@@ -42,11 +42,12 @@ rule figure_errors_vs_alpha_rho:
 
 
 rule figure_errors_vs_resolution:
+    """Plateau errors against n_per_length for the cases run at three or more resolutions."""
     input:
         summary=SUMMARY_NC,
     output:
         report(
-            f"{FIGURES}/errors_vs_resolution.png",
+            f"{FIGURES}/errors_vs_resolution{FIGURE_SUFFIX}",
             caption="../report/errors_vs_resolution.rst",
             category="Resolution and cost",
         ),
@@ -59,11 +60,12 @@ rule figure_errors_vs_resolution:
 
 
 rule figure_cost_vs_resolution:
+    """Solver and job wall time, and particle-steps per second, against n_per_length."""
     input:
         summary=SUMMARY_NC,
     output:
         report(
-            f"{FIGURES}/cost_vs_resolution.png",
+            f"{FIGURES}/cost_vs_resolution{FIGURE_SUFFIX}",
             caption="../report/cost_vs_resolution.rst",
             category="Resolution and cost",
         ),
@@ -76,11 +78,12 @@ rule figure_cost_vs_resolution:
 
 
 rule figure_stability_map:
+    """Which cases completed and which became unstable (and when), per layout."""
     input:
         summary=SUMMARY_NC,
     output:
         report(
-            f"{FIGURES}/stability_map.png",
+            f"{FIGURES}/stability_map{FIGURE_SUFFIX}",
             caption="../report/stability_map.rst",
             category="Stability and conservation",
         ),
@@ -103,11 +106,12 @@ rule figure_stability_map:
 
 
 rule figure_momentum_drift:
+    """The relative momentum change of the chosen runs over time, per layout."""
     input:
         runs=momentum_runs(),
     output:
         report(
-            f"{FIGURES}/momentum_drift.png",
+            f"{FIGURES}/momentum_drift{FIGURE_SUFFIX}",
             caption="../report/momentum_drift.rst",
             category="Stability and conservation",
         ),
@@ -125,7 +129,7 @@ rule figure_paper_profiles:
         run=lambda wildcards: paper_case_path(wildcards.alpha_rho),
     output:
         report(
-            f"{FIGURES}/profiles/alpha_rho~{{alpha_rho}}.png",
+            f"{FIGURES}/profiles/alpha_rho~{{alpha_rho}}{FIGURE_SUFFIX}",
             caption="../report/paper_profiles.rst",
             category="Profiles of the paper's benchmark",
             labels={"alpha_rho": "{alpha_rho}"},

@@ -14,7 +14,7 @@ from sphshock.studies.impact import (
 
 IMPACT = configured_study("impact")
 
-IMPACT_FIGURE = f"{FIGURES}/impact/transmitted_stress.png"
+IMPACT_FIGURE = f"{FIGURES}/impact/transmitted_stress{FIGURE_SUFFIX}"
 # the study's part of `all` (none without the config block)
 IMPACT_TARGETS = (
     [f"{IMPACT_DIR}/impact.nc", f"{IMPACT_DIR}/impact.txt", IMPACT_FIGURE] if IMPACT else []

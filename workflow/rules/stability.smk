@@ -23,7 +23,11 @@ if STABILITY is not None:
             cases=f"{STABILITY_DIR}/cases.csv",
             limits=f"{STABILITY_DIR}/limits.csv",
             text=f"{STABILITY_DIR}/limits.txt",
-            figure=f"{STABILITY_DIR}/figures/stability_map.png",
+            figure=report(
+                f"{STABILITY_DIR}/figures/stability_map{FIGURE_SUFFIX}",
+                caption="../report/stability_study.rst",
+                category="Stability and conservation",
+            ),
         log:
             "logs/stability/map.log",
         params:

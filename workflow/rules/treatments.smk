@@ -22,7 +22,11 @@ if TREATMENTS is not None:
         output:
             table=f"{TREATMENTS_DIR}/measures.csv",
             headline=f"{TREATMENTS_DIR}/headline.txt",
-            figure=report(f"{TREATMENTS_DIR}/work_precision.png", category="Interface treatments"),
+            figure=report(
+                f"{TREATMENTS_DIR}/work_precision{FIGURE_SUFFIX}",
+                caption="../report/treatments.rst",
+                category="Interface treatments",
+            ),
         log:
             "logs/treatments/compare.log",
         params:
