@@ -173,7 +173,8 @@ def cmd_run(args) -> int:
     )
     with sole_writer(args.out):
         showing = console.level() <= logging.INFO
-        result = run(scene, plan, progress=console.say if showing else False)
+        with console.progress_bar(scene.name) as on_step:
+            result = run(scene, plan, progress=console.say if showing else False, on_step=on_step)
         write_netcdf(run_dataset(result, case), args.out)
     if not result.completed:
         log.error("%s; wrote %s (status failed)", result.failure["message"], args.out)
@@ -312,8 +313,10 @@ def cmd_check(args) -> int:
     for scene in scenes:
         check_run(scene)
 
-    for scene in scenes:
-        result = run(scene, progress=console.say)
+    showing = console.level() <= logging.INFO
+    for k, scene in enumerate(scenes, 1):
+        with console.progress_bar(f"{scene.name} ({k}/{len(scenes)})") as on_step:
+            result = run(scene, progress=console.say if showing else False, on_step=on_step)
         ds = run_dataset(result)
         stem = args.out_dir / scene.name
         write_netcdf(ds, stem.with_suffix(".nc"))

@@ -34,6 +34,8 @@ _STREAMS: ContextVar[tuple | None] = ContextVar("sphshock_streams", default=None
 _COMMAND: ContextVar[str | None] = ContextVar("sphshock_command", default=None)
 # the least level of message this thread's call shows (-v: DEBUG, -q: WARNING)
 _LEVEL: ContextVar[int] = ContextVar("sphshock_level", default=logging.INFO)
+# the progress bar this thread's call shows on its terminal (`progress_bar`), or None
+_BAR: ContextVar[object | None] = ContextVar("sphshock_bar", default=None)
 
 LOGGER = "sphshock"
 log = logging.getLogger(LOGGER)
@@ -88,9 +90,11 @@ class _ThreadStreamHandler(logging.Handler):
 
     def emit(self, record):
         try:
-            stream = err()
-            stream.write(self.format(record) + "\n")
-            stream.flush()  # progress lines are read while a run goes on
+            stream, bar = err(), _BAR.get()
+            # over a progress bar: the bar is cleared, the line written, the bar drawn again
+            with bar.external_write_mode(file=stream) if bar else contextlib.nullcontext():
+                stream.write(self.format(record) + "\n")
+                stream.flush()  # progress lines are read while a run goes on
         except RecursionError:
             raise
         except Exception:
@@ -127,6 +131,60 @@ def level() -> int:
 def say(line: str) -> None:
     """One message line at INFO (progress lines; not shown with -q)."""
     log.info("%s", line)
+
+
+# a run's bar: the share of t_end reached, the simulated time, the wall time and the step
+BAR_FORMAT = (
+    "{desc}: {percentage:3.0f}%|{bar}| t = {n:.3g} / {total:.3g} [{elapsed} < {remaining}{postfix}]"
+)
+BAR_SECONDS = 0.1  # the bar is drawn again at most this often
+
+
+@contextlib.contextmanager
+def progress_bar(label: str):
+    """A progress bar of a run's time loop on the terminal (tqdm, on `err()`), for the
+    call's own messages. Yields the `on_step` callback of `sphshock.sph.solver.run`, or None
+    where the messages do not go to a terminal (a pipe, a file, --log: the solver's plain
+    lines then, every few seconds) or are not shown (-q, where the caller passes
+    ``progress=False``). A message logged while the bar is shown gets a line of its own
+    above it; the bar is cleared when the block ends."""
+    stream = err()
+    if level() > logging.INFO or not _is_terminal(stream):
+        yield None
+        return
+    from tqdm import tqdm
+
+    bar = None
+    token = None
+
+    def on_step(t, t_end, step, elapsed):
+        nonlocal bar, token
+        if bar is None:
+            bar = tqdm(
+                total=t_end,
+                desc=label,
+                file=stream,
+                leave=False,
+                bar_format=BAR_FORMAT,
+                mininterval=BAR_SECONDS,
+            )
+            token = _BAR.set(bar)
+        bar.set_postfix_str(f"step {step}", refresh=False)
+        bar.update(t - bar.n)
+
+    try:
+        yield on_step
+    finally:
+        if bar is not None:
+            _BAR.reset(token)
+            bar.close()
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):  # no such method, or a closed stream
+        return False
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):

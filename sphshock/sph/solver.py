@@ -187,11 +187,13 @@ def output_schedule(scene: Scene) -> list[float]:
     return sorted(set([0.0, *scene.output_times, scene.t_end]))
 
 
-def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResult:
+def run(scene: Scene, plan: EffectsPlan | None = None, progress=None, on_step=None) -> RunResult:
     """Integrate a scene from t = 0 to t_end with the effects of `plan`.
 
     `progress` is a callable taking a line of text (default: stderr, for runs
-    longer than a few seconds); pass `False` to silence it.
+    longer than a few seconds); pass `False` to silence it. `on_step(t, t_end, step,
+    elapsed_seconds)`, if given, is called instead at every diagnostics sample (a
+    progress bar's update).
     """
     plan = plan or plan_effects(scene)
     check_run(scene, plan)  # RunTooLarge before anything is allocated
@@ -200,7 +202,7 @@ def run(scene: Scene, plan: EffectsPlan | None = None, progress=None) -> RunResu
     state = RunState(particles, scene, scheme)
     dt_max = scene.time_step()
     result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
-    report = _progress_printer(progress)
+    report = on_step or _progress_printer(progress)
 
     result.compile_seconds = warm_up(scheme)
     wall0, cpu0 = time.perf_counter(), time.thread_time()
