@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import textwrap
 from pathlib import Path
 
 from . import __version__, console
@@ -68,10 +69,35 @@ class _Formatter(argparse.HelpFormatter):
 
 
 class _EpilogFormatter(_Formatter):
-    """The command's own help: its epilog (the exit statuses) keeps its lines."""
+    """The command's own help: its epilog (the workflow's steps, the exit statuses) keeps
+    its lines."""
 
     def _fill_text(self, text, width, indent):
-        return text if text.startswith("exit status:") else super()._fill_text(text, width, indent)
+        return text if text.endswith(EXIT_STATUSES) else super()._fill_text(text, width, indent)
+
+
+# the verbs a user types; the others are the steps the workflow's rules call, which the
+# first screen of `sphshock --help` names in one paragraph (`--help-all` lists them)
+USER_VERBS = ("run", "check", "scenes", "plan", "exact", "errors", "compare")
+
+
+def _steps_paragraph(steps: list[str]) -> str:
+    text = (
+        "workflow steps (the Snakefile's rules call them; `sphshock --help-all` lists them, "
+        f"`sphshock VERB --help` shows each): {', '.join(steps)}"
+    )
+    return textwrap.fill(text, width=88)
+
+
+class _HelpAll(argparse.Action):
+    """--help-all: the help with every verb listed, the workflow's steps too."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        build_parser(show_all=True).print_help()
+        parser.exit()
 
 
 def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
@@ -101,14 +127,18 @@ def _margin_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(show_all: bool = False) -> argparse.ArgumentParser:
+    """The command's parser. Its --help lists the user's verbs (`USER_VERBS`) and names the
+    workflow's steps in a paragraph; with `show_all` (``--help-all``) it lists every verb."""
     parser = _Parser(
         prog="sphshock",
         description=DESCRIPTION,
-        epilog=EXIT_STATUSES,
         formatter_class=_EpilogFormatter,
     )
     parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
+    parser.add_argument(
+        "--help-all", action=_HelpAll, help="list every verb, the workflow's steps too"
+    )
     parser.add_argument(
         "--debug", action="store_true", help="show the traceback of an error, not one line"
     )
@@ -139,8 +169,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
+    workflow_steps = []
+
     def verb(name, help_text):
-        return sub.add_parser(name, help=help_text, description=help_text)
+        if show_all or name in USER_VERBS:
+            return sub.add_parser(name, help=help_text, description=help_text)
+        workflow_steps.append(name)  # a subparser without help= is left out of the listing
+        return sub.add_parser(name, description=help_text)
 
     # --- one case -----------------------------------------------------------------------
     p = verb("run", "run one scene and write its netCDF output")
@@ -377,4 +412,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = steps.add_parser("figure", help="transmitted stress against flyer velocity per stack")
     s.add_argument("summary", type=Path, help="the study's netCDF (impact summarize --out)")
     s.add_argument("--out", type=Path, required=True, help=f"the figure {FIGURE_HELP}")
+    parser.epilog = EXIT_STATUSES
+    if workflow_steps:
+        parser.epilog = f"{_steps_paragraph(workflow_steps)}\n\n{EXIT_STATUSES}"
     return parser
