@@ -11,7 +11,7 @@
 
 from snakemake.utils import min_version
 
-# as pyproject.toml's workflow extra; checked with the Snakemake of requirements/runtime.txt
+# as pyproject.toml's workflow extra; checked with the Snakemake of requirements.txt (9.27)
 min_version("9.0")
 
 
