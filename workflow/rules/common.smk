@@ -74,7 +74,7 @@ SUMMARY_CSV = "results/summary.csv"
 FIGURES = "results/figures"
 # every figure's file ends so (config figure_format: png, pdf or svg); the drawing verbs
 # choose the format by it
-FIGURE_SUFFIX = "." + config["figure_format"]
+FIGURE_SUFFIX = f".{config['figure_format']}"
 
 
 wildcard_constraints:
