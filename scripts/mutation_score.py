@@ -1,7 +1,7 @@
 """Mutation score of the test suite over the kernels, the exact Riemann solver and the error
 measures (cosmic-ray), written to benchmarks/results/mutation/.
 
-    pip install cosmic-ray==8.9.0                       # not part of requirements.txt
+    pip install -r requirements-dev.txt                 # cosmic-ray 8.9.0, in the dev lock
     python scripts/mutation_score.py                    # every mutant (days on 2 cores)
     python scripts/mutation_score.py --sample 40        # a random sample per module
 

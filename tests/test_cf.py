@@ -15,7 +15,7 @@ from sphshock.studies.summary import build_summary, write_summary
 
 runner = pytest.importorskip(
     "compliance_checker.runner",
-    reason="the CF checker is missing: pip install compliance-checker (requirements.txt)",
+    reason="the CF checker is missing: pip install -r requirements-dev.txt",
 )
 
 # The one message allowed. The checker takes a dimension named `time` to be CF time and
