@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import textwrap
 from pathlib import Path
 
 from . import __version__, console
@@ -32,6 +33,9 @@ FIGURES = (
     "momentum-drift",
     "paper-profiles",
 )
+# the figures' formats, chosen by the output's suffix (the workflow's config figure_format)
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+FIGURE_HELP = "(.png, .pdf or .svg: the suffix chooses the format)"
 
 
 # the studies of sphshock.studies.registry (`sphshock cases --study NAME`)
@@ -65,10 +69,35 @@ class _Formatter(argparse.HelpFormatter):
 
 
 class _EpilogFormatter(_Formatter):
-    """The command's own help: its epilog (the exit statuses) keeps its lines."""
+    """The command's own help: its epilog (the workflow's steps, the exit statuses) keeps
+    its lines."""
 
     def _fill_text(self, text, width, indent):
-        return text if text.startswith("exit status:") else super()._fill_text(text, width, indent)
+        return text if text.endswith(EXIT_STATUSES) else super()._fill_text(text, width, indent)
+
+
+# the verbs a user types; the others are the steps the workflow's rules call, which the
+# first screen of `sphshock --help` names in one paragraph (`--help-all` lists them)
+USER_VERBS = ("run", "check", "scenes", "plan", "exact", "errors", "compare")
+
+
+def _steps_paragraph(steps: list[str]) -> str:
+    text = (
+        "workflow steps (the Snakefile's rules call them; `sphshock --help-all` lists them, "
+        f"`sphshock VERB --help` shows each): {', '.join(steps)}"
+    )
+    return textwrap.fill(text, width=88)
+
+
+class _HelpAll(argparse.Action):
+    """--help-all: the help with every verb listed, the workflow's steps too."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        build_parser(show_all=True).print_help()
+        parser.exit()
 
 
 def _scene_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
@@ -98,14 +127,18 @@ def _margin_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(show_all: bool = False) -> argparse.ArgumentParser:
+    """The command's parser. Its --help lists the user's verbs (`USER_VERBS`) and names the
+    workflow's steps in a paragraph; with `show_all` (``--help-all``) it lists every verb."""
     parser = _Parser(
         prog="sphshock",
         description=DESCRIPTION,
-        epilog=EXIT_STATUSES,
         formatter_class=_EpilogFormatter,
     )
     parser.add_argument("--version", action="version", version=f"sphshock {__version__}")
+    parser.add_argument(
+        "--help-all", action=_HelpAll, help="list every verb, the workflow's steps too"
+    )
     parser.add_argument(
         "--debug", action="store_true", help="show the traceback of an error, not one line"
     )
@@ -136,8 +169,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="VERB")
 
+    workflow_steps = []
+
     def verb(name, help_text):
-        return sub.add_parser(name, help=help_text, description=help_text)
+        if show_all or name in USER_VERBS:
+            return sub.add_parser(name, help=help_text, description=help_text)
+        workflow_steps.append(name)  # a subparser without help= is left out of the listing
+        return sub.add_parser(name, description=help_text)
 
     # --- one case -----------------------------------------------------------------------
     p = verb("run", "run one scene and write its netCDF output")
@@ -260,7 +298,7 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         help="the summary (.nc); the runs for momentum-drift; one run for paper-profiles",
     )
-    p.add_argument("--out", type=Path, required=True, help="the figure (.png)")
+    p.add_argument("--out", type=Path, required=True, help=f"the figure {FIGURE_HELP}")
     p.add_argument("--layout", help="errors-vs-alpha-rho: the layout")
     p.add_argument(
         "--n-per-length", type=int, help="errors-vs-alpha-rho, stability-map: the resolution drawn"
@@ -304,9 +342,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--csv", type=Path, help="the tidy per-case, time and plateau table")
     s = steps.add_parser("figures", help="the work-precision, cost and effect figures")
     s.add_argument("summary", type=Path, help="accuracy_cost.nc")
-    s.add_argument("--work-precision", type=Path, help="work-precision figure (.png)")
-    s.add_argument("--cost", type=Path, help="cost against resolution (.png)")
-    s.add_argument("--effects", type=Path, help="cost of each effect (.png)")
+    s.add_argument("--work-precision", type=Path, help=f"work-precision figure {FIGURE_HELP}")
+    s.add_argument("--cost", type=Path, help=f"cost against resolution {FIGURE_HELP}")
+    s.add_argument("--effects", type=Path, help=f"cost of each effect {FIGURE_HELP}")
     s = steps.add_parser("table", help="print the text table of accuracy_cost.nc")
     s.add_argument("summary", type=Path)
     s = steps.add_parser(
@@ -341,14 +379,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cases", type=Path, required=True, help="the classified cases (CSV)")
     p.add_argument("--limits", type=Path, required=True, help="the limits (CSV)")
     p.add_argument("--text", type=Path, required=True, help="the answer and the limits (text)")
-    p.add_argument("--figure", type=Path, required=True, help="the map (PNG)")
+    p.add_argument("--figure", type=Path, required=True, help=f"the map {FIGURE_HELP}")
     p = verb(
         "treatments",
         "compare the interface treatments of a study: measures per case, "
         "work-precision figure, headline on the paper's benchmark",
     )
     p.add_argument("summary", type=Path, help="the treatments summary (.nc)")
-    p.add_argument("--figure", type=Path, required=True, help="work-precision figure (PNG)")
+    p.add_argument(
+        "--figure", type=Path, required=True, help=f"work-precision figure {FIGURE_HELP}"
+    )
     p.add_argument("--table", type=Path, required=True, help="per-case measures (CSV)")
     p.add_argument("--headline", type=Path, help="headline text file (paper's benchmark)")
     p.add_argument("--headline-layout", help="layout of the headline (with --headline)")
@@ -371,5 +411,8 @@ def build_parser() -> argparse.ArgumentParser:
     _margin_argument(s)
     s = steps.add_parser("figure", help="transmitted stress against flyer velocity per stack")
     s.add_argument("summary", type=Path, help="the study's netCDF (impact summarize --out)")
-    s.add_argument("--out", type=Path, required=True, help="the figure (.png)")
+    s.add_argument("--out", type=Path, required=True, help=f"the figure {FIGURE_HELP}")
+    parser.epilog = EXIT_STATUSES
+    if workflow_steps:
+        parser.epilog = f"{_steps_paragraph(workflow_steps)}\n\n{EXIT_STATUSES}"
     return parser

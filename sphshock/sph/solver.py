@@ -191,7 +191,11 @@ def output_schedule(scene: Scene) -> list[float]:
 
 
 def run(
-    scene: Scene, plan: EffectsPlan | None = None, progress=None, particles: Particles | None = None
+    scene: Scene,
+    plan: EffectsPlan | None = None,
+    progress=None,
+    particles: Particles | None = None,
+    on_step=None,
 ) -> RunResult:
     """Integrate a scene from t = 0 to t_end with the effects of `plan`.
 
@@ -199,6 +203,8 @@ def run(
     longer than a few seconds); pass `False` to silence it. `particles`: an initial state
     of the scene's particles other than its layers' uniform one (`make_particles(scene)`
     changed in place, e.g. a smooth pulse: `sphshock.analysis.acoustic_pulse`).
+    `on_step(t, t_end, step, elapsed_seconds)`, if given, is called instead at every
+    diagnostics sample (a progress bar's update).
     """
     plan = plan or plan_effects(scene)
     check_run(scene, plan)  # RunTooLarge before anything is allocated
@@ -207,7 +213,7 @@ def run(
     state = RunState(particles, scene, scheme)
     dt_max = scene.time_step()
     result = RunResult(scene=scene, plan=plan, particles=particles, dt=dt_max)
-    report = _progress_printer(progress)
+    report = on_step or _progress_printer(progress)
     gaps = GapWatch(scene.numerics.kappa, particles.x, state.stage.h)
 
     result.compile_seconds = warm_up(scheme)
