@@ -176,6 +176,12 @@ def cmd_run(args) -> int:
         with console.progress_bar(scene.name) as on_step:
             result = run(scene, plan, progress=console.say if showing else False, on_step=on_step)
         write_netcdf(run_dataset(result, case), args.out)
+    if result.gaps and result.gaps.gaps:
+        log.warning(
+            "sphshock: %s; `sphshock errors %s` says whether the exact solution has it",
+            result.gaps.message,
+            args.out,
+        )
     if not result.completed:
         log.error("%s; wrote %s (status failed)", result.failure["message"], args.out)
         return 0 if args.accept_unstable else EXIT_UNSTABLE
@@ -296,6 +302,8 @@ def cmd_errors(args) -> int:
         file=console.out(),
     )
     print(compact_table(table), file=console.out())
+    if table.attrs["spurious_gap"]:
+        log.warning("sphshock errors: %s: %s", args.run, table.attrs["spurious_gap"])
     if args.out:
         write_error_table(table, args.out)
     return 0
@@ -330,6 +338,8 @@ def cmd_check(args) -> int:
             file=console.out(),
         )
         print(compact_table(table.where(table.time > 0, drop=True)), file=console.out())
+        if table.attrs["spurious_gap"]:
+            log.warning("sphshock check: %s: %s", scene.name, table.attrs["spurious_gap"])
     return 0
 
 

@@ -4,8 +4,10 @@ material holds p* = -0.33); the paper's scheme lets them fly apart, and the run 
 in its file, in the error table, in the summary and in the stability classification."""
 
 import pytest
+import yaml
 
 from sphshock.analysis.plateau_errors import error_table
+from sphshock.cli import main
 from sphshock.scene import load_scene, scene_from_dict
 from sphshock.sph.output import run_dataset
 from sphshock.sph.solver import run
@@ -70,3 +72,12 @@ def test_a_gap_the_exact_solution_has_is_no_failure():
     assert run_record(ds)["outcome"] == "completed"
     result = run(load_scene("hard-gap-collision"), progress=False)
     assert result.completed and not result.gaps.gaps
+
+
+def test_run_and_errors_say_so_on_the_command_line(tmp_path, capsys):
+    scene, out = tmp_path / "apart.yaml", tmp_path / "apart.nc"
+    scene.write_text(yaml.safe_dump(APART))
+    assert main(["run", str(scene), "--out", str(out), "--quiet"]) == 0
+    assert "beyond the kernel's reach" in capsys.readouterr().err
+    assert main(["--quiet", "errors", str(out)]) == 0
+    assert "where the exact solution has no gap" in capsys.readouterr().err
