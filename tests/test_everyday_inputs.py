@@ -157,6 +157,19 @@ CTRL_C_RUN = [
 ]
 
 
+@pytest.fixture
+def ctrl_c_reaches_children():
+    """A Ctrl-C at a terminal reaches the command. Where pytest itself started with SIGINT
+    ignored (a background job of a non-interactive shell: `bash .ci/run &`), its children
+    would inherit the ignore and run on; a handler here is reset to the default in them."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        yield
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    else:
+        yield
+
+
 def interrupted(proc: subprocess.Popen) -> tuple[int, str]:
     proc.send_signal(signal.SIGINT)
     try:
@@ -167,7 +180,7 @@ def interrupted(proc: subprocess.Popen) -> tuple[int, str]:
     return proc.returncode, err
 
 
-def test_ctrl_c_during_the_steps_is_one_line_and_exit_130(tmp_path):
+def test_ctrl_c_during_the_steps_is_one_line_and_exit_130(tmp_path, ctrl_c_reaches_children):
     """SIGINT (Ctrl-C) while the run steps: one line, exit 130, no output file."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "sphshock", "run", "zisis2013", "--out", "a.nc", *CTRL_C_RUN],
@@ -188,7 +201,7 @@ def test_ctrl_c_during_the_steps_is_one_line_and_exit_130(tmp_path):
     assert [p for p in files(tmp_path) if not p.endswith(".lock")] == []
 
 
-def test_ctrl_c_during_the_write_leaves_nothing(tmp_path):
+def test_ctrl_c_during_the_write_leaves_nothing(tmp_path, ctrl_c_reaches_children):
     """SIGINT between the temporary file's write and its rename (the `pause` hook of
     tests/hooks): the temporary file is removed, no a.nc."""
     from helpers.workflow import wait_for_mark
