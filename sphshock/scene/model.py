@@ -117,8 +117,8 @@ class Numerics(StrictModel):
         None,
         ge=0,
         description="with reconstruction, the approach speed (in units of the pair's mean "
-        "sound speed) from which a pair is taken as a shock's and keeps the particle states "
-        "(default 0.2)",
+        "sound speed) from which a pair's share of the reconstruction falls, to none at twice "
+        "it: a shock's pairs keep the particle states (default 0.2)",
     )
     tension: Literal[TENSIONS] = Field(
         "none",

@@ -22,10 +22,11 @@ from .kernels import state as ks
 
 # numerics.tension that selects `TotalLagrangianScheme`
 TOTAL_LAGRANGIAN = "total_lagrangian"
-# With reconstruction, a pair approaching faster than this many mean sound speeds keeps the
-# particle states (numerics.shock_mach): the pairs of a shock's front and of an impact's
-# start-up, where a reconstruction from one-sided slopes would under-dissipate. 0.2 was the
-# best of 0, 0.1, 0.2, 0.5 on the sandwich and bilayer targets (docs/scheme.md).
+# With reconstruction, a pair approaching faster than this many mean sound speeds takes a
+# falling share of the reconstruction, none from twice it on (numerics.shock_mach): the pairs
+# of a shock's front and of an impact's start-up, where a reconstruction from one-sided
+# slopes would under-dissipate. A step at 0.2 instead, or a ramp from 0.1, 0.15 or 0.3:
+# docs/scheme.md.
 SHOCK_MACH = 0.2
 
 

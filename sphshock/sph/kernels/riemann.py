@@ -145,21 +145,27 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
             u_star = (z_i * u[i] + z_j * u[j]) * inv_zs
             w = u[j] - u[i]  # w_ij = (u_i - u_j) r_ij, r_ij = -1
             boundary = layer[i] != layer[j]
-            smooth = u[i] - u[j] < par.shock_mach * 0.5 * (sound[i] + sound[j])
-            if len(sw.reconstruction) and smooth:
+            # the reconstruction's share: 1 for a pair approaching slower than shock_mach
+            # mean sound speeds (or receding), 0 from twice that on (a shock's front, an
+            # impact's start-up: full dissipation), linear between so that no pair switches
+            share = 0.0
+            if len(sw.reconstruction):
+                mach = (u[i] - u[j]) / (0.5 * (sound[i] + sound[j]))
+                share = min(1.0, max(0.0, 2.0 - mach / par.shock_mach))
+            if share > 0.0:
                 # the states reconstructed to the midpoint, limited, each side by the slope
                 # of its own layer: the jumps left are O(h^2) where the flow is smooth, O(1)
-                # at a discontinuity (u and p are continuous across a contact). A pair that
-                # approaches faster than shock_mach times its mean sound speed is in a
-                # shock's start-up or front and keeps the first-order jumps (docs/scheme.md)
+                # at a discontinuity (u and p are continuous across a contact; docs/scheme.md)
                 half, half_u = 0.5 * r, 0.5 * w
-                w -= limited(slope_u[i] * half, half_u) + limited(slope_u[j] * half, half_u)
+                w -= share * (
+                    limited(slope_u[i] * half, half_u) + limited(slope_u[j] * half, half_u)
+                )
             if len(sw.mass_flux) and boundary:
                 p_jump = p[j] - p[i]
-                if len(sw.reconstruction) and smooth:
+                if share > 0.0:
                     half, half_p = 0.5 * r, 0.5 * p_jump  # p_R - p_L, as u's
-                    p_jump -= limited(slope_p[i] * half, half_p) + limited(
-                        slope_p[j] * half, half_p
+                    p_jump -= share * (
+                        limited(slope_p[i] * half, half_p) + limited(slope_p[j] * half, half_p)
                     )
                 u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
             drho_i += cont[i] * vol[j] * 2.0 * (u[i] - u_star) * dwi
