@@ -105,8 +105,9 @@ class Numerics(StrictModel):
     spacing_relaxation: float = Field(
         None,
         ge=0,
-        description="with the energy equation, the rate (in c/h) at which rho relaxes to the "
-        "density of the particle spacing away from layer boundaries (default 1; 0: off)",
+        description="with the energy equation (default 1) or reconstruction (default 0: off), "
+        "the rate (in c/h) at which rho relaxes to the density of the particle spacing away "
+        "from layer boundaries",
     )
     reconstruction: Literal[RECONSTRUCTIONS] = Field(
         "none",

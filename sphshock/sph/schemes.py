@@ -144,7 +144,7 @@ class RiemannScheme(PaperScheme):
     def switch_values(self) -> dict:
         return {
             **super().switch_values(),
-            "spacing_relaxation": self.reconstructed,
+            "spacing_relaxation": self.relaxed,
             "delta_diffusion": False,
             "mass_flux": self.plan.mass_flux,
             "riemann": True,
@@ -153,11 +153,16 @@ class RiemannScheme(PaperScheme):
 
     @property
     def reconstructed(self) -> bool:
-        """numerics.reconstruction: the pair states reconstructed to the midpoint, limited;
-        with it the continuity density relaxes to the spacing's within each layer, which
-        removes the shock's start-up bias of a plateau that the smaller dissipation no
-        longer smooths away (docs/scheme.md)."""
+        """numerics.reconstruction: the pair states reconstructed to the midpoint, limited
+        (docs/scheme.md)."""
         return self.numerics.reconstruction != "none"
+
+    @property
+    def relaxed(self) -> bool:
+        """With reconstruction, the continuity density relaxed to the spacing's within each
+        layer at numerics.spacing_relaxation c/h: off unless a scene asks (it biased the
+        sandwich's beta* by -0.1 % and sets rho without work; docs/scheme.md)."""
+        return self.reconstructed and bool(self.numerics.spacing_relaxation)
 
     def params(self) -> ks.Params:
         if not self.reconstructed:
@@ -167,7 +172,7 @@ class RiemannScheme(PaperScheme):
             super()
             .params()
             ._replace(
-                relax=1.0 if rate is None else rate,
+                relax=rate or 0.0,
                 relax_ends=False,
                 shock_mach=SHOCK_MACH if mach is None else mach,
             )
