@@ -11,10 +11,11 @@ and calls the library the ``sphshock`` command calls; none duplicates it:
 
 A study's run files are not one file in many parts: each is one case, its parameters
 scalar coordinates, and runs of other resolutions have other particle and step counts.
-The plain ``xr.open_mfdataset(paths)`` therefore combines them along their dimension
-coordinates (``particle``, ``step``, ``time_step``) into a meaningless 4-D ``rho`` that
-keeps the first file's parameters, with no error. `open_runs` stacks them along a new
-dimension ``case`` instead (see docs/data.md).
+The files are written so that the plain ``xr.open_mfdataset(paths)`` refuses them (no
+dimension coordinate but the study's shared ``time``: xarray finds none to combine them
+by, `sphshock.io.run_file_form`) rather than stacking them along ``particle`` and
+``step`` into a meaningless array; `open_runs` stacks them along a new dimension ``case``
+(see docs/data.md).
 
 Layer: above `sphshock.studies`, below the command (tests/test_import_layers.py).
 """
@@ -143,8 +144,8 @@ def open_runs(
     The runs are stacked along a new dimension ``case`` whose MultiIndex holds each run's
     parameters (its scalar coordinates), so that ``runs.sel(layout="sandwich",
     alpha_rho=0.4)`` selects by any of them. Runs of other resolutions have other particle
-    and step counts: they are padded with NaN (an outer join). This is the combination
-    the plain ``xr.open_mfdataset(paths)`` does not make (see the module's doc).
+    and step counts: they are padded with NaN (an outer join). The plain
+    ``xr.open_mfdataset(paths)`` refuses the files (see the module's doc).
 
     Parameters
     ----------
@@ -353,9 +354,8 @@ def run_scene(
     >>> run.attrs["status"]  # doctest: +SKIP
     'completed'
     """
-    from .io import write_netcdf
     from .sph.effects import plan_effects
-    from .sph.output import run_dataset
+    from .sph.output import run_dataset, write_run
     from .sph.solver import run
 
     if not isinstance(scene, Scene):
@@ -363,7 +363,7 @@ def run_scene(
     result = run(scene, plan_effects(scene), progress=None if progress is True else progress)
     ds = run_dataset(result, case)
     if out is not None:
-        write_netcdf(ds, out)
+        write_run(ds, out, scene)
     if not result.completed:
         log.warning("sphshock: scene %s: %s", scene.name, result.failure["message"])
     return ds

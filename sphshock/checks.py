@@ -125,7 +125,11 @@ def read_dataset(path: Path, what: str = "a netCDF file of sphshock"):
 
 
 def read_run(path: Path):
-    """A run file written by `sphshock run`, read whole."""
+    """A run file written by `sphshock run`, read whole, as the run's Dataset
+    (`io.run_memory_form`: the output times it reached; ``particle``, ``step``,
+    ``time_step`` indexed)."""
+    from .io import run_memory_form
+
     ds = read_dataset(path, what="a run's netCDF file (sphshock run --out)")
     missing = [n for n in ("x", "rho", "u", "p", "h", "mass") if n not in ds.variables]
     if "scene" not in ds.attrs or missing:
@@ -133,6 +137,7 @@ def read_run(path: Path):
             f"{path}: a netCDF file but not a sphshock run (no scene attribute or no "
             f"{', '.join(missing) or 'particle variables'}); give a file of sphshock run"
         )
+    ds = run_memory_form(ds)
     if ds.sizes.get("time", 0) == 0:
         raise InputError(f"{path}: the run wrote no output time (it failed at once); run it again")
     return ds

@@ -155,10 +155,9 @@ def cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     case = case_values(args.case)
     check_output(args.out, (".nc",))
-    from .io import write_netcdf
     from .sph.effects import plan_effects
     from .sph.memory import check_run
-    from .sph.output import run_dataset
+    from .sph.output import run_dataset, write_run
     from .sph.solver import run
 
     plan = plan_effects(scene)
@@ -175,7 +174,7 @@ def cmd_run(args) -> int:
         showing = console.level() <= logging.INFO
         with console.progress_bar(scene.name) as on_step:
             result = run(scene, plan, progress=console.say if showing else False, on_step=on_step)
-        write_netcdf(run_dataset(result, case), args.out)
+        write_run(run_dataset(result, case), args.out, scene)
     if result.gaps and result.gaps.gaps:
         log.warning(
             "sphshock: %s; `sphshock errors %s` says whether the exact solution has it",
@@ -313,9 +312,8 @@ def cmd_check(args) -> int:
     scenes = [load_scene(name, args.overrides) for name in args.scenes]  # validate all first
     from .analysis.plateau_errors import compact_table, error_table, write_error_table
     from .figures.profiles import profile_figure
-    from .io import write_netcdf
     from .sph.memory import check_run
-    from .sph.output import run_dataset
+    from .sph.output import run_dataset, write_run
     from .sph.solver import output_schedule, run
 
     for scene in scenes:
@@ -327,7 +325,7 @@ def cmd_check(args) -> int:
             result = run(scene, progress=console.say if showing else False, on_step=on_step)
         ds = run_dataset(result)
         stem = args.out_dir / scene.name
-        write_netcdf(ds, stem.with_suffix(".nc"))
+        write_run(ds, stem.with_suffix(".nc"), scene)
         table = error_table(ds)
         write_error_table(table, stem.with_suffix(".csv"))
         times = [t for t in output_schedule(scene) if t > 0 and t in result.times]

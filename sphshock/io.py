@@ -1,5 +1,5 @@
-"""Files in and out: atomic writes of netCDF, CSV, text and flag files, netCDF reading, and
-the code version that every output records.
+"""Files in and out: atomic writes of netCDF, CSV, text and flag files, netCDF reading, the
+form of a run on disk, and the code version that every output records.
 
 A writer never leaves a half-written file: it writes a temporary file beside the target
 and renames it into place only when the write succeeded. Nothing here imports the
@@ -20,6 +20,7 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from . import __version__
@@ -167,6 +168,73 @@ def write_csv(table, path: str | Path, sep: str = ",") -> Path:
     with atomic_output(path, suffix=".csv") as tmp:
         table.to_csv(tmp, index=False, sep=sep)
     return Path(path)
+
+
+# The counting dimensions of a run and their index coordinates in memory: name ->
+# (long_name, first value). On disk a run has none of them (see `run_file_form`).
+RUN_COUNTS = {
+    "particle": ("particle index, ordered in x at t = 0", 0),
+    "time_step": ("time step number", 1),
+    "contact": ("contact between layers left_layer and right_layer", 0),
+}
+# the step numbers of the diagnostics samples: the index `step` in memory, on disk this
+RUN_STEP_NUMBERS = "step_history"
+RUN_STEP_ATTRS = {"long_name": "time step number", "units": "1"}
+
+
+def run_file_form(ds: xr.Dataset, schedule) -> xr.Dataset:
+    """A run (`sph.output.run_dataset`) as it is written: no dimension coordinate but
+    ``time``, and ``time`` the whole output `schedule` however far the run got.
+
+    Every run of a study then has the same dimension coordinates, so the plain
+    ``xr.open_mfdataset(paths)`` of a study's files finds none to combine them by and
+    raises ("Could not find any dimension coordinates ..."): along ``particle``, ``step``
+    or ``time_step`` it would stack runs of other resolutions and step counts into a
+    meaningless array, and along the times of a run that failed early it would drop files
+    (their first times tie). The particle, step and contact indices are counts (dimensions
+    without a coordinate variable, which CF allows), the step numbers of the diagnostics
+    samples the coordinate ``step_history``; the states at output times a failed run did
+    not reach are missing values (NaN), and the attribute ``output_times_reached`` says how
+    many it reached. `run_memory_form` undoes it.
+    """
+    reached = ds.sizes["time"]
+    schedule = np.asarray(schedule, dtype=float)
+    if reached < schedule.size:
+        ds = ds.reindex(time=schedule)
+    step = ds["step"]
+    ds = ds.drop_vars([name for name in (*RUN_COUNTS, "step") if name in ds.coords])
+    ds = ds.assign_coords(
+        {
+            RUN_STEP_NUMBERS: (
+                "step",
+                step.values,
+                {**RUN_STEP_ATTRS, "long_name": "time step number of the diagnostics sample"},
+            )
+        }
+    )
+    ds.attrs["output_times_reached"] = reached
+    return ds
+
+
+def run_memory_form(ds: xr.Dataset) -> xr.Dataset:
+    """A run file as `sph.output.run_dataset` made it: the output times it reached, and the
+    index coordinates ``particle``, ``step``, ``time_step`` (and ``contact``) back (a file
+    written before `run_file_form` is returned as it is)."""
+    attrs = dict(ds.attrs)
+    reached = attrs.pop("output_times_reached", None)
+    if reached is not None and int(reached) < ds.sizes["time"]:
+        ds = ds.isel(time=slice(0, int(reached)))
+    coords = {
+        dim: (dim, np.arange(first, first + ds.sizes[dim]), {"long_name": name, "units": "1"})
+        for dim, (name, first) in RUN_COUNTS.items()
+        if dim in ds.dims and dim not in ds.indexes
+    }
+    if RUN_STEP_NUMBERS in ds.coords and "step" not in ds.indexes:
+        coords["step"] = ("step", ds[RUN_STEP_NUMBERS].values, dict(RUN_STEP_ATTRS))
+        ds = ds.drop_vars(RUN_STEP_NUMBERS)
+    ds = ds.assign_coords(coords)
+    ds.attrs = attrs
+    return ds
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path, encoding: dict | None = None) -> Path:

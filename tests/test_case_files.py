@@ -56,20 +56,20 @@ def test_a_run_file_plots_against_x_and_names_its_parameters(study):
 
 def test_a_study_combines_in_one_call_failed_and_short_runs_too(study):
     paths = sorted(study.glob("*.nc"))
-    # as docs/data.md calls it by hand (sphshock.open_runs, below, is the loader): coords="all"
-    # stacks the scalar coordinates that are equal in every file too (scheme, ...),
-    # preprocess reads each small file whole (xarray's lazy padding of differently sized
-    # files reads netCDF element by element)
-    with xr.open_mfdataset(
-        paths,
-        combine="nested",
-        concat_dim="case",
-        join="outer",
+    # as docs/data.md does it by hand (sphshock.open_runs, below, is the loader): each run
+    # read by open_run (the times it reached, `particle` and `step` indexed), then stacked;
+    # coords="all" stacks the scalar coordinates that are equal in every file too (scheme,
+    # ...), join="outer" pads the runs' other particle, step and time counts with NaN
+    axes = ["layout", "n_per_length", "Ca_ratio", "scheme", "mass_flux_form", "alpha_rho"]
+    grid = xr.concat(
+        [sphshock.open_run(p) for p in paths],
+        dim="case",
+        data_vars="all",
         coords="all",
-        preprocess=lambda ds: ds.load(),
-    ) as ds:
-        axes = ["layout", "n_per_length", "Ca_ratio", "scheme", "mass_flux_form", "alpha_rho"]
-        grid = ds.set_index(case=axes).load()
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    ).set_index(case=axes)
     assert grid.sizes["case"] == 4
     failed = grid.sel(layout="no_viscosity")
     assert failed.sizes["case"] == 1

@@ -1,6 +1,6 @@
 """Every kind of netCDF file the package writes passes a CF checker (the IOOS compliance
-checker, CF 1.10, installed from the package registry with its units library): a run, its
-error table, an exact solution and a summary."""
+checker, CF 1.10, installed from the package registry with its units library): a run (and
+one that failed), its error table, an exact solution and a summary."""
 
 import json
 
@@ -71,12 +71,21 @@ def files(tmp_path_factory):
     # a run with the energy equation and units (mm, microsecond, km s-1, GPa, MJ kg-1)
     energy = ["--set", "n_per_length=20", "--set", "output_times=[]", "--set", "t_end=0.05"]
     assert main(["run", "cu-on-cu", "--out", str(where / "cu.nc"), "--quiet", *energy]) == 0
+    # a run that fails before its first output time: its file holds the whole schedule, the
+    # states missing where it did not reach (io.run_file_form)
+    unstable = ["--set", "effects.viscosity=off", "--set", "layers.0.u=3.0", *SHORT]
+    failed = ["run", "zisis2013", "--out", str(where / "failed.nc"), "--quiet"]
+    assert main([*failed, "--accept-unstable", *unstable]) == 0
+    with xr.open_dataset(where / "failed.nc", engine="netcdf4") as ds:
+        assert ds.attrs["output_times_reached"] < ds.sizes["time"] and ds["rho"].isnull().any()
     summary, _ = build_summary(pd.DataFrame(cases), log=lambda line: None)
     write_summary(summary, where / "summary.nc")
     return where
 
 
-@pytest.mark.parametrize("name", ["a0.4.nc", "errors.nc", "exact.nc", "summary.nc", "cu.nc"])
+@pytest.mark.parametrize(
+    "name", ["a0.4.nc", "failed.nc", "errors.nc", "exact.nc", "summary.nc", "cu.nc"]
+)
 def test_file_passes_the_cf_checker(files, name, tmp_path):
     assert cf_problems(files / name, tmp_path) == []
 

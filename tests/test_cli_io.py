@@ -14,6 +14,7 @@ import xarray as xr
 import yaml
 
 from sphshock import io
+from sphshock.checks import read_run
 from sphshock.cli import EXIT_BAD_INPUT, EXIT_UNSTABLE, main
 from sphshock.scene import scene_from_dict
 
@@ -108,7 +109,10 @@ def test_unstable_run_exits_3_and_keeps_what_it_had(tmp_path, capsys):
     with xr.open_dataset(out) as ds:
         assert ds.attrs["status"] == "failed"
         assert ds.attrs["failure_criterion"] and ds.attrs["failure_particle"] >= 0
-        assert list(ds.time.values) == [0.0]  # only the last good output
+        # the whole schedule on disk (io.run_file_form), the state at t = 0.1 missing
+        assert list(ds.time.values) == [0.0, 0.1, 0.35] and ds.attrs["output_times_reached"] == 1
+        assert np.isnan(ds.rho.sel(time=0.1)).all()
+    assert list(read_run(out).time.values) == [0.0]  # only the last good output
     assert (
         main(
             [

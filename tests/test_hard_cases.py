@@ -21,6 +21,7 @@ from helpers.runs import cached_run
 
 from sphshock import io
 from sphshock.analysis import plateau_errors as errors
+from sphshock.checks import read_run
 from sphshock.cli import main
 from sphshock.scene import load_scene
 from sphshock.sph import output
@@ -345,6 +346,11 @@ def test_no_viscosity_strength_with_a_strong_shock_is_caught_and_keeps_a_partial
     assert code == 0
     with xr.open_dataset(out, engine="netcdf4") as ds:
         ds.load()
+    # on disk the whole output schedule, the states at the times not reached missing
+    # (io.run_file_form); read_run gives the run as it ended
+    assert ds.attrs["output_times_reached"] == 3 and ds.sizes["time"] == 5
+    assert np.isnan(ds.rho.isel(time=slice(3, None))).all()
+    ds = read_run(out)
     attrs = ds.attrs
     assert attrs["status"] == "failed" and attrs["completed"] == 0
     t, step, particle = attrs["failure_time"], attrs["failure_step"], attrs["failure_particle"]

@@ -1,6 +1,6 @@
 """The package from Python (`sphshock.api`): a small study's runs and summary opened by the
-loaders and selected by two parameters, the plain multi-file open shown wrong, and a run
-from Python equal to the command's.
+loaders and selected by two parameters, the plain multi-file open refused, and a run from
+Python equal to the command's.
 
 The study: the sweep's own expansion (`studies.grid.Study`) of a tiny config, 4 cases of
 the paper's sandwich at two resolutions and two alpha_rho, to t = 0.1; one case run by
@@ -89,19 +89,69 @@ def test_summary_opens_ready_to_select_by_two_parameters(study):
     assert summary["n_particles"].sel(n_per_length=50, alpha_rho=0.0).item() == 55
 
 
-def test_the_plain_multi_file_open_is_wrong_and_open_runs_right(study):
-    """What a user tries first: ``xr.open_mfdataset(paths)`` raises nothing, yet its rho
-    holds one run's parameters and stacks the runs along their particle and step axes."""
+@pytest.fixture(scope="module")
+def others(study):
+    """Runs a study holds beside the paper's fixed-step ones, by the sweep's own expansion: the
+    riemann scheme's (an adaptive step: other step counts) and one that fails at once (no
+    viscosity, a fast impact: t = 0 its only output time reached), both at n = 50."""
     where, _ = study
-    paths = sorted((where / "results" / "runs").rglob("*.nc"))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)  # xarray's defaults are changing
-        with xr.open_mfdataset(paths) as naive:
-            assert naive["rho"].ndim == 4 and "case" not in naive.dims  # meaningless
-            assert naive["alpha_rho"].ndim == 0  # the parameters of one file only
-    runs = sphshock.open_runs(paths)
-    assert runs["rho"].dims == ("case", "time", "particle")
-    assert sorted(runs["alpha_rho"].values) == [0.0, 0.0, 0.4, 0.4]
+    riemann = {"scheme": ["riemann"], "alpha_rho": [1.0]}
+    unstable = {"effects.viscosity": "off", "layers.0.u": 3.0}
+    paths = {}
+    for name, axes, overrides in (("riemann", riemann, {}), ("failed", {}, unstable)):
+        block = {**TINY["grids"][0], "name": name, "n_per_length": [50], **axes}
+        if name == "failed":
+            block["alpha_rho"] = [0.2]
+        config = {**copy.deepcopy(CONFIG), **TINY, "grids": [block], "overrides": overrides}
+        sweep = grid.Study(config, workdir=ROOT)
+        (case,) = sweep.cases
+        paths[name] = where / name / case.run_path
+        sphshock.run_scene(sweep.scene(case), case.params(), out=paths[name])
+    return paths
+
+
+REFUSED = "Could not find any dimension coordinates to use to order the Dataset objects"
+
+
+def test_the_plain_multi_file_open_is_refused_and_open_runs_right(study, others):
+    """What a user tries first, ``xr.open_mfdataset(paths)``, raises xarray's own error for
+    any two runs of a study (they differ in n_per_length, in scheme and so in step counts,
+    in a parameter at equal n, in the output times reached), and for the whole study: the
+    run files have no dimension coordinate but the study's shared ``time``
+    (`sphshock.io.run_file_form`), so it finds none to combine them by, under xarray's
+    present defaults and its coming ones. It used to stack runs of two resolutions along
+    ``particle`` and ``step`` into a meaningless 4-D ``rho`` with no error."""
+    where, sweep = study
+    runs_dir = where / "results" / "runs"
+
+    def path(n, alpha):
+        return where / sweep.select(n_per_length=n, alpha_rho=alpha)[0].run_path
+
+    sets = {
+        "two n_per_length": [path(50, 0.4), path(100, 0.4)],
+        "two schemes": [path(50, 0.4), others["riemann"]],
+        "two alpha_rho at equal n": [path(50, 0.0), path(50, 0.4)],
+        "a failed run at equal n": [path(50, 0.4), others["failed"]],
+        "the whole study": [*sorted(runs_dir.rglob("*.nc")), *others.values()],
+    }
+    # what the runs differ in, as open_run reads them
+    paper, riemann, failed = (sphshock.open_run(p) for p in (path(50, 0.4), *others.values()))
+    assert sphshock.open_run(path(100, 0.4)).sizes["particle"] != paper.sizes["particle"]
+    assert riemann.sizes["time_step"] != paper.sizes["time_step"]
+    assert riemann.sizes["particle"] == failed.sizes["particle"] == paper.sizes["particle"]
+    assert failed.attrs["status"] == "failed" and failed.sizes["time"] < paper.sizes["time"]
+    for coming in (False, True):
+        with xr.set_options(use_new_combine_kwarg_defaults=coming), warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)  # xarray's defaults are changing
+            for what, paths in sets.items():
+                with pytest.raises(ValueError, match=REFUSED):
+                    xr.open_mfdataset(paths).close()
+                    pytest.fail(f"{what}: the plain open_mfdataset combined the runs")
+    runs = sphshock.open_runs(sets["the whole study"])
+    assert runs["rho"].dims == ("case", "time", "particle") and runs.sizes["case"] == 6
+    assert sorted(runs["alpha_rho"].values) == [0.0, 0.0, 0.2, 0.4, 0.4, 1.0]
+    late = runs["rho"].sel(scheme="paper", alpha_rho=0.2, time=0.1)
+    assert late.isnull().all() and runs["status"].sel(alpha_rho=0.2).item() == "failed"
 
 
 @pytest.fixture(scope="module")

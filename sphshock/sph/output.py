@@ -5,10 +5,13 @@ sampled during the run and `time_step` for every step's length. The particle pos
 and the times of the samples and steps are coordinates (CF auxiliary coordinates), so that
 ``ds.rho.sel(time=0.1).plot(x="x")`` works. The run's parameters (the scene's scheme,
 n_per_length, alpha_rho and mass_flux_form, and the study's grid axes given as `case`) are
-scalar coordinates, so that `xr.open_mfdataset` over a study's files stacks them into its
-grid. Every variable has `long_name` and `units` ("1": the equations are non-dimensional);
-the global attributes hold the scene as YAML, the settings, the effects and why, the
-provenance, and the run's cost and status.
+scalar coordinates, which `sphshock.open_runs` indexes a study's runs by. `write_run`
+writes a run in its file form (`sphshock.io.run_file_form`: no index on the counting
+dimensions, the whole output schedule), which the plain ``xr.open_mfdataset`` of a
+study's files refuses; `sphshock.checks.read_run` reads it back as this Dataset. Every
+variable has `long_name` and `units` ("1": the equations are non-dimensional); the global
+attributes hold the scene as YAML, the settings, the effects and why, the provenance, and
+the run's cost and status.
 """
 
 from __future__ import annotations
@@ -20,9 +23,9 @@ import numpy as np
 import xarray as xr
 
 from sphshock.console import command
-from sphshock.io import file_attributes
+from sphshock.io import RUN_COUNTS, file_attributes, run_file_form, write_netcdf
 
-from .solver import RunResult
+from .solver import RunResult, output_schedule
 
 PARTICLE_VARIABLES = {
     "x": "particle position",
@@ -167,21 +170,13 @@ def run_dataset(result: RunResult, case: dict | None = None) -> xr.Dataset:
             {"long_name": "time at the end of the step", "units": "1"},
         ),
         "time": ("time", times, {"long_name": "time", "units": "1"}),
-        "particle": (
-            "particle",
-            np.arange(particles.count),
-            {"long_name": "particle index, ordered in x at t = 0", "units": "1"},
-        ),
+        "particle": _count("particle", particles.count),
         "step": (
             "step",
             np.array([r.step for r in result.history], dtype=np.int64),
             {"long_name": "time step number", "units": "1"},
         ),
-        "time_step": (
-            "time_step",
-            np.arange(1, result.dt_history.size + 1, dtype=np.int64),
-            {"long_name": "time step number", "units": "1"},
-        ),
+        "time_step": _count("time_step", result.dt_history.size),
         **case_coordinates(scene, case),
     }
     if result.bodies is not None:
@@ -190,6 +185,19 @@ def run_dataset(result: RunResult, case: dict | None = None) -> xr.Dataset:
     _apply_units(ds, scene)
     ds.attrs.update(run_attributes(result))
     return ds
+
+
+def _count(dim: str, size: int):
+    """The index coordinate of a counting dimension (`sphshock.io.RUN_COUNTS`)."""
+    long_name, first = RUN_COUNTS[dim]
+    values = np.arange(first, first + size, dtype=np.int64)
+    return (dim, values, {"long_name": long_name, "units": "1"})
+
+
+def write_run(ds: xr.Dataset, path, scene):
+    """Write a run (`run_dataset`) of `scene` in its file form (`sphshock.io.run_file_form`:
+    the plain multi-file open of a study's files is refused), netCDF4, atomically."""
+    return write_netcdf(run_file_form(ds, output_schedule(scene)), path)
 
 
 def _apply_units(ds: xr.Dataset, scene) -> None:
@@ -226,11 +234,7 @@ def _contact_variables(result: RunResult, data: dict, coords: dict) -> None:
         values = np.array([c[key] for c in result.contacts], dtype=float)
         values = values.reshape(len(result.contacts), nc)
         data[name] = (("time", "contact"), values, {"long_name": long_name, "units": "1"})
-    coords["contact"] = (
-        "contact",
-        np.arange(nc),
-        {"long_name": "contact between layers left_layer and right_layer", "units": "1"},
-    )
+    coords["contact"] = _count("contact", nc)
     coords["contact_kind"] = (
         "contact",
         np.array(bodies.kinds),
