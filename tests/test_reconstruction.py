@@ -112,16 +112,17 @@ def sandwich():
 
 
 def test_sandwich_plateaus_reach_their_targets(sandwich):
-    """n_l 400: first plateau +0.0039 % (first order -0.077 %; target 0.05 %), alpha*
-    -0.0389 %, beta* -0.0356 % (-0.102, -0.243 %; target 0.1 %). The alpha|beta oscillation
-    reads 0.00630 (first order 0.0081): the target, 0.004, is missed (0.0044 at n_l 800)."""
+    """n_l 400: first plateau +0.0040 % (first order -0.077 %; target 0.05 %), alpha*
+    -0.0389 %, beta* -0.0378 % (-0.102, -0.243 %; target 0.1 %). The alpha|beta oscillation
+    reads 0.0101 (first order 0.0081; 0.0063 with the pressure-jump term on rho0 c, which
+    fails the 27x impact): the target, 0.004, is missed."""
     first = row(table(sandwich, [0.1]), 0.1, "plateau 1 (gamma, shock | contact)").rho_mean_bias
     later = table(sandwich, [0.2])
     alpha = row(later, 0.2, "plateau 3 (alpha, rarefaction tail | contact)").rho_mean_bias
     beta = row(later, 0.2, "plateau 4 (beta, contact | shock)").rho_mean_bias
-    assert abs(first) <= 5e-5  # measured 3.9e-5
-    assert abs(alpha) <= 4.0e-4 and abs(beta) <= 3.7e-4  # measured 3.89e-4, 3.56e-4
-    assert row(later, 0.2, "interface alpha|beta").oscillation <= 0.0065  # measured 0.00630
+    assert abs(first) <= 5e-5  # measured 4.0e-5
+    assert abs(alpha) <= 4.0e-4 and abs(beta) <= 3.9e-4  # measured 3.89e-4, 3.78e-4
+    assert row(later, 0.2, "interface alpha|beta").oscillation <= 0.0104  # measured 0.01015
 
 
 def test_sandwich_conserves_momentum_and_dissipates_energy(sandwich):
@@ -132,12 +133,12 @@ def test_sandwich_conserves_momentum_and_dissipates_energy(sandwich):
 
 # The worst headline plateau (mean |rho error|, >= 5 particles) at n_l 400, Ca ratio 1:
 # (first order, reconstructed), measured.
-BILAYERS = {0.1: (0.01465, 0.00603), 0.01: (0.03230, 0.01693), 0.001: (0.02834, 0.01436)}
+BILAYERS = {0.1: (0.01465, 0.00670), 0.01: (0.03230, 0.01346), 0.001: (0.02834, 0.01155)}
 
 
 @pytest.mark.parametrize("ratio", sorted(BILAYERS))
 def test_light_layers_are_closer_than_first_order(ratio):
-    """Light layers 1:10, 1:100, 1:1000: 0.60, 1.69, 1.44 % against first order's 1.47, 3.23,
+    """Light layers 1:10, 1:100, 1:1000: 0.67, 1.35, 1.16 % against first order's 1.47, 3.23,
     2.83 % (targets 0.5 % and 1 %: missed; docs/scheme.md says where the rest comes from)."""
     result = cached_run(
         "bilayer",
@@ -156,9 +157,10 @@ def test_light_layers_are_closer_than_first_order(ratio):
 # --- strong shocks and contacts at rest -------------------------------------------------------
 
 
-@pytest.mark.parametrize("u", [3.0, 6.0])
+@pytest.mark.parametrize("u", [3.0, 6.0, 10.0])
 def test_strong_impacts_run_to_the_end(u):
-    """u = 3 and 6 into the same material (4.2x, 10.9x compressed): the pairs of the impact's
+    """u = 3, 6 and 10 into the same material (4.2x, 10.9x, 27x compressed; first order fails
+    at u = 10, t = 0.116, where the pressure-jump term divides by rho0 c): the pairs of the impact's
     start-up approach at more than 2 shock_mach c and keep their full dissipation (with
     reconstruction there too, u = 6 crossed particles at t = 0.0024)."""
     result = cached_run("homogeneous", *SETS, f"layers.0.u={u}", "n_per_length=200")

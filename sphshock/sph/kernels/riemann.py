@@ -118,6 +118,7 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
     pair_start, pair_j, ei, ej = pairs.start, pairs.j, pairs.ei, pairs.ej
     share_i, share_j = pairs.share_i, pairs.share_j
     u, impedance, sound, drho, du = stage.u, stage.impedance, stage.sound, stage.drho, stage.du
+    rho = stage.rho
     p, grad, inv_rho, vol, cont, p_omega = (
         work.p, work.grad, work.inv_rho, work.vol, work.cont, work.p_omega
     )  # fmt: skip
@@ -162,12 +163,18 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
                 )
             if len(sw.mass_flux) and boundary:
                 p_jump = p[j] - p[i]
-                if share > 0.0:
+                if len(sw.reconstruction):
                     half, half_p = 0.5 * r, 0.5 * p_jump  # p_R - p_L, as u's
                     p_jump -= share * (
                         limited(slope_p[i] * half, half_p) + limited(slope_p[j] * half, half_p)
                     )
-                u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
+                    # the impedances of the compressed states, rho c where above rho0 c: on
+                    # rho0 c the term of 27x compressed matter is 27x too strong (docs/scheme.md)
+                    z_ci = max(z_i, rho[i] * sound[i])
+                    z_cj = max(z_j, rho[j] * sound[j])
+                    u_star -= alpha_rho * p_jump / (z_ci + z_cj)
+                else:
+                    u_star -= alpha_rho * p_jump * inv_zs  # r_ij = -1
             drho_i += cont[i] * vol[j] * 2.0 * (u[i] - u_star) * dwi
             drho[j] -= cont[j] * vol[i] * 2.0 * (u[j] - u_star) * dwj
             a = b = 0.0
