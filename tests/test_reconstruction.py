@@ -9,15 +9,17 @@ the comment beside it.
 import numpy as np
 import pytest
 from helpers.runs import cached_run, conserves, row, table
+from test_riemann_scheme import stack_scene
 
 from sphshock.analysis import acoustic_pulse
+from sphshock.analysis.resolution import confirms
 from sphshock.scene import scene_from_dict
 from sphshock.sph.effects import plan_effects
 from sphshock.sph.kernels import rates
 from sphshock.sph.kernels.riemann import layer_slopes, limited
 from sphshock.sph.run_state import RunState
 from sphshock.sph.schemes import scheme_for
-from sphshock.sph.solver import make_particles
+from sphshock.sph.solver import make_particles, run
 
 RIEMANN = {"scheme": "riemann", "dt": None}
 RECONSTRUCTED = {**RIEMANN, "reconstruction": "van_albada"}
@@ -167,3 +169,42 @@ def test_strong_impacts_run_to_the_end(u):
     assert result.completed, result.failure["message"]
     ok, detail = conserves(result, momentum=1e-12)
     assert ok, detail
+
+
+# --- stability: bilayers and thin stacks ----------------------------------------------------
+
+
+@pytest.mark.parametrize("ca", (1e-4, 1.0, 100.0))
+@pytest.mark.parametrize("ratio", (1e-3, 1e-2, 0.1, 10.0, 100.0, 1000.0))
+def test_bilayers_run_to_the_end_or_are_under_resolved_as_the_exact_solution_says(ratio, ca):
+    """rho0 ratios 1:1000 ... 1000:1 x Ca ratios 1e-4, 1, 100 at n_l 100 and 200 (and 400,
+    measured, not run here): every one reaches t = 0.35, except 1:10 at Ca ratio 100, whose
+    soft light layer is crushed thinner than 2 h at t = 0.33, 0.24, 0.20 (n_l 100, 200, 400)
+    as in the exact solution. Momentum to round-off; the energy never rises."""
+    for n in (100, 200):
+        result = cached_run(
+            "bilayer", *SETS, f"materials.beta.rho0={ratio!r}", f"materials.beta.Ca={ca!r}",
+            f"n_per_length={n}",
+        )  # fmt: skip
+        if result.completed:
+            ok, detail = conserves(result, momentum=1e-12)
+            assert ok, (n, detail)
+            continue
+        assert (ratio, ca) == (0.1, 100.0), result.failure["message"]
+        assert result.failure["status"] == "under-resolved", result.failure["message"]
+        exact = confirms(result.scene, result.under_resolved, n_cells=500)
+        assert exact is not None and exact["thickness"] < 2 * exact["h_beside"]
+
+
+@pytest.mark.parametrize("ratio", [0.1, 0.2, 5.0, 10.0])
+def test_stacks_of_thin_layers_run_to_the_end(ratio):
+    """12 layers of 15 h, rho0 ratios 1:10 ... 10:1 (the paper's scheme loses particle order
+    at 5). Momentum to round-off. The energy rises in the 1:10 stack, by 7.1e-5 of itself at
+    t = 0.345: the pressure-jump term sets rho without work (with numerics.alpha_rho = 0 it
+    never rises; at cfl 0.05 it still does), which the reconstructed Pi no longer outweighs."""
+    data = stack_scene(ratio).model_dump()
+    data["numerics"] = {**data["numerics"], **RECONSTRUCTED}
+    result = run(scene_from_dict(data), progress=False)
+    assert result.completed, result.failure["message"]
+    ok, (drift, rise) = conserves(result, momentum=1e-12)
+    assert drift <= 1e-12 and rise <= (7.5e-5 if ratio == 0.1 else 0.0), (drift, rise)
