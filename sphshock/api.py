@@ -29,21 +29,14 @@ from pathlib import Path
 
 import xarray as xr
 
+from . import LAZY
 from .checks import read_dataset, read_run
 from .scene import Scene
 from .scene import load_scene as _load_scene
 from .studies.grid import AXES
 from .studies.summary_schema import CASE_DIM, is_case_layout
 
-__all__ = [
-    "error_table",
-    "exact_dataset",
-    "load_scene",
-    "open_run",
-    "open_runs",
-    "open_summary",
-    "run_scene",
-]
+__all__ = [name for name, module in LAZY.items() if module == __name__]  # sphshock's own
 
 log = logging.getLogger("sphshock")
 # the per-step series of a run: two thirds of a study's memory, rarely wanted
