@@ -9,7 +9,9 @@ fan's tail; impacts into the same material at u = 3, 6, 10 (n_l 200); the cost p
 particle-step of the sandwich at n_l 400 (medians of interleaved repeats, with the CPU).
 Writes benchmarks/results/robust.json and robust.md.
 
-Run: python benchmarks/bench_robust.py [--quick]   (about 6 minutes; --quick: n_l 400 only)
+Run: python benchmarks/bench_robust.py [--quick]   (about 2 minutes; --quick: n_l 400 only)
+     python benchmarks/bench_robust.py --stability   (the bilayer grid's outcomes, n_l 100 ...
+     400: benchmarks/results/robust_stability.json, about 4 minutes)
 """
 
 import argparse
@@ -117,6 +119,29 @@ def impact(variant, u):
     return "ok" if result.completed else f"fails t = {result.failure['time']:.4f}"
 
 
+def stability(variant) -> dict:
+    """Each bilayer (rho0 ratio x Ca ratio) at n_l 100, 200, 400: ok, or how it stopped."""
+    from sphshock.analysis.resolution import confirms
+
+    out = {}
+    for ratio in (1e-3, 1e-2, 0.1, 10.0, 100.0, 1000.0):
+        for ca in (1e-4, 1.0, 100.0):
+            cells = []
+            for n in (100, 200, 400):
+                beta = [f"materials.beta.rho0={ratio!r}", f"materials.beta.Ca={ca!r}"]
+                result = run("bilayer", [*settings(variant), *beta, f"n_per_length={n}"])
+                if result.completed:
+                    cells.append("ok")
+                    continue
+                stop = result.failure
+                flag = result.under_resolved
+                exact = flag and confirms(result.scene, flag, n_cells=500)
+                confirmed = " (the exact solution's too)" if exact else ""
+                cells.append(f"{stop['status']} t = {stop['time']:.3f}{confirmed}")
+            out[f"{ratio:g}:1, Ca ratio {ca:g}"] = cells
+    return out
+
+
 def cost(repeats=5):
     scenes = {v: load_scene("zisis2013", [*settings(v), "n_per_length=400"]) for v in VARIANTS}
     for scene in scenes.values():
@@ -135,7 +160,17 @@ def cost(repeats=5):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="n_l 400 only where n varies")
-    quick = parser.parse_args().quick
+    parser.add_argument(
+        "--stability", action="store_true", help="only the bilayer grid's outcomes (2 minutes)"
+    )
+    args = parser.parse_args()
+    quick = args.quick
+    if args.stability:
+        rows = {v: stability(v) for v in VARIANTS}
+        OUT.mkdir(exist_ok=True)
+        (OUT / "robust_stability.json").write_text(json.dumps(rows, indent=1) + "\n")
+        print(json.dumps(rows, indent=1))
+        return
     ns = (400,) if quick else (200, 400, 800)
     rows = {"cpu": cpu_model(), "variants": list(VARIANTS)}
     for v in VARIANTS:
