@@ -179,9 +179,9 @@ class RiemannScheme(PaperScheme):
         )
 
     def fixed(self, particles, scene=None) -> ks.Fixed:
-        """With reconstruction the relaxation's regions are the layers."""
+        """With the relaxation its regions are the layers."""
         fixed = super().fixed(particles, scene)
-        return fixed._replace(interface=fixed.layer) if self.reconstructed else fixed
+        return fixed._replace(interface=fixed.layer) if self.relaxed else fixed
 
     def warm_up_data(self) -> dict:
         data = super().warm_up_data()
@@ -211,9 +211,7 @@ class EnergyScheme(RiemannScheme):
             .params()
             ._replace(
                 # reconstructed jumps need no tuning of Pi on receding pairs
-                receding=1.0
-                if self.numerics.reconstruction != "none"
-                else self.numerics.receding_dissipation,
+                receding=1.0 if self.reconstructed else self.numerics.receding_dissipation,
                 relax=self.numerics.spacing_relaxation,
                 relax_ends=False,
             )

@@ -164,10 +164,11 @@ def riemann_pair_rates(x, stage, fixed, work, pairs, par, sw):
             if len(sw.mass_flux) and boundary:
                 p_jump = p[j] - p[i]
                 if len(sw.reconstruction):
-                    half, half_p = 0.5 * r, 0.5 * p_jump  # p_R - p_L, as u's
-                    p_jump -= share * (
-                        limited(slope_p[i] * half, half_p) + limited(slope_p[j] * half, half_p)
-                    )
+                    if share > 0.0:
+                        half, half_p = 0.5 * r, 0.5 * p_jump  # p_R - p_L, as u's
+                        p_jump -= share * (
+                            limited(slope_p[i] * half, half_p) + limited(slope_p[j] * half, half_p)
+                        )
                     # the impedances of the compressed states, rho c where above rho0 c: on
                     # rho0 c the term of 27x compressed matter is 27x too strong (docs/scheme.md)
                     z_ci = max(z_i, rho[i] * sound[i])
